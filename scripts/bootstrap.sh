@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Make sure a Python 3.11 with venv support exists, then build .venv with pinned packages.
+# Debian packages are installed with apt-get only when something is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+apt_install() {
+    if [ "$(id -u)" -ne 0 ]; then
+        echo "bootstrap: need Debian packages $* (run as root or install them)" >&2
+        exit 1
+    fi
+    DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@"
+}
+
+PY=${PYTHON:-}
+if [ -z "$PY" ]; then
+    for candidate in python3.11 python3; do
+        if command -v "$candidate" >/dev/null 2>&1 \
+            && "$candidate" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))'; then
+            PY=$candidate
+            break
+        fi
+    done
+fi
+if [ -z "$PY" ]; then
+    apt_install python3 python3-venv python3-dev
+    PY=python3
+fi
+if [ ! -x .venv/bin/python ]; then
+    "$PY" -m venv .venv 2>/dev/null || { apt_install python3-venv; rm -rf .venv; "$PY" -m venv .venv; }
+fi
+.venv/bin/python -m pip install -q --disable-pip-version-check -c requirements.lock pip
+.venv/bin/python -m pip install -q --disable-pip-version-check -c requirements.lock -e '.[dev]'
