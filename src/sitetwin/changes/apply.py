@@ -140,7 +140,11 @@ def describe(change: Change, project: Project | None = None) -> str:
         case RemoveDependency(task=pred, successor=succ):
             return f"{t(succ)} no longer waits for {t(pred)}"
         case SetDuration(task=tid, hours=hours):
-            old = f"{project.tasks[tid].duration_hours:g} -> " if project and tid in project.tasks else ""
+            old = (
+                f"{project.tasks[tid].duration_hours:g} -> "
+                if project and tid in project.tasks
+                else ""
+            )
             return f"{t(tid)}: duration {old}{hours:g} h"
         case ShiftStart(task=tid, hours=hours):
             return f"{t(tid)}: earliest start {_hours(hours)}"

@@ -6,7 +6,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -94,7 +93,9 @@ def _one_from_paper(entry: Any, field: str) -> Change:
                     tasks=(_string(params[0], f"{pf}[0]"), _string(params[1], f"{pf}[1]"))
                 )
             case _:
-                raise ChangeError(f"unknown constraint_type {kind!r}", field=f"{field}.constraint_type")
+                raise ChangeError(
+                    f"unknown constraint_type {kind!r}", field=f"{field}.constraint_type"
+                )
     except ValidationError as e:
         raise ChangeError(e.errors()[0]["msg"], field=pf) from None
 
@@ -129,7 +130,8 @@ def to_paper(changes: list[Change]) -> dict[str, Any]:
                 out.append({"constraint_type": 5, "parameters": list(c.tasks)})
             case _:
                 raise ChangeError(
-                    f"{c.kind!r} has no constraint type in the paper's format", field=f"changes[{i}]"
+                    f"{c.kind!r} has no constraint type in the paper's format",
+                    field=f"changes[{i}]",
                 )
     return {"changes": out}
 
@@ -156,5 +158,3 @@ def load_changes(path: str | Path) -> list[Change]:
         return parse_changes(data)
     except InputError as e:
         raise FileFormatError(str(e.args[0]), path=str(path)) from None
-
-

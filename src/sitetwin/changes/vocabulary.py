@@ -1,4 +1,4 @@
-"""The change vocabulary: typed, immutable edits to a project (a discriminated union on ``kind``)."""
+"""The change vocabulary: typed, immutable edits to a project (a union on ``kind``)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Reading and writing project and plan files (YAML or JSON) with errors that name file, line, field."""
+"""Reading and writing project and plan files (YAML or JSON); errors name file, line, field."""
 
 from __future__ import annotations
 

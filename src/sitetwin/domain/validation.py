@@ -47,7 +47,9 @@ def _check_ids(project: Project) -> None:
         for j, tid in enumerate(pair):
             _require(project.tasks, tid, f"conflicts[{i}][{j}]", "task")
         if pair[0] == pair[1]:
-            raise InvalidValueError(f"task {pair[0]!r} conflicts with itself", field=f"conflicts[{i}]")
+            raise InvalidValueError(
+                f"task {pair[0]!r} conflicts with itself", field=f"conflicts[{i}]"
+            )
     for rt in project.fleet or {}:
         _require(types, rt, f"fleet.{rt}", "robot type")
     robots = project.robot_by_id

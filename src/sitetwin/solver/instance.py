@@ -1,0 +1,197 @@
+"""A project turned into integer data for a CP-SAT model: modes, windows, frozen work, capacities.
+
+Both encodings (pooled and big-M) read this, so they solve exactly the same problem.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from itertools import product
+
+from sitetwin.domain.models import Plan, Project, Task
+from sitetwin.plan.frozen import frozen_tasks
+from sitetwin.solver.options import SolveOptions
+
+__all__ = ["FrozenTask", "Instance", "Mode", "TaskData", "build_instance", "minimal_teams"]
+
+MAX_MODES = 256
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One way to staff a task: how many robots of each type, and how long it then takes."""
+
+    team: tuple[tuple[str, int], ...]
+    duration: int
+
+    @property
+    def size(self) -> int:
+        return sum(n for _, n in self.team)
+
+    def uses(self, robot_type: str) -> int:
+        return dict(self.team).get(robot_type, 0)
+
+
+@dataclass(frozen=True)
+class TaskData:
+    id: str
+    modes: tuple[Mode, ...]
+    release: int
+    deadline: int | None
+    after: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class FrozenTask:
+    """Work that already started before the replanning time: fixed times and robots."""
+
+    id: str
+    start: int
+    end: int
+    robots: tuple[str, ...]
+    after: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Previous:
+    """The old plan's times and robots for a task that may still move (for the penalty)."""
+
+    start: int
+    end: int
+    robots: tuple[str, ...]
+
+
+@dataclass
+class Instance:
+    project: Project
+    options: SolveOptions
+    tasks: dict[str, TaskData]
+    frozen: dict[str, FrozenTask]
+    capacity: dict[str, int]
+    """Robots up per type."""
+    robots_of: dict[str, list[str]]
+    """Robot ids that are up, per type."""
+    conflicts: list[tuple[str, str]]
+    horizon: int
+    at: int = 0
+    previous: dict[str, Previous] = field(default_factory=dict)
+
+    def to_hours(self, units: int) -> float:
+        return units * self.options.time_unit_hours
+
+
+def _units_up(hours: float, unit: float) -> int:
+    return math.ceil(hours / unit - 1e-9)
+
+
+def _units_down(hours: float, unit: float) -> int:
+    return math.floor(hours / unit + 1e-9)
+
+
+def minimal_teams(task: Task, project: Project, available: dict[str, int]) -> list[dict[str, int]]:
+    """Inclusion-minimal multisets of robot types (within availability) covering ``task``.
+
+    Extra robots never shorten a task, so minimal teams keep every optimum.
+    """
+    need = task.requires
+    useful = [
+        t
+        for t, rt in project.robot_types.items()
+        if available.get(t, 0) > 0 and any(rt.capabilities.get(c, 0) > 0 for c in need)
+    ]
+    bounds = []
+    for t in useful:
+        caps = project.robot_types[t].capabilities
+        most = max(math.ceil(need[c] / caps[c]) for c in need if caps.get(c, 0) > 0)
+        bounds.append(range(min(most, available[t]) + 1))
+
+    def covers(counts: dict[str, int]) -> bool:
+        return all(
+            sum(n * project.robot_types[t].capabilities.get(c, 0) for t, n in counts.items())
+            >= amount
+            for c, amount in need.items()
+        )
+
+    teams: list[dict[str, int]] = []
+    for combo in product(*bounds):
+        counts = {t: n for t, n in zip(useful, combo, strict=True) if n}
+        if not counts or not covers(counts):
+            continue
+        if all(not covers({**counts, t: counts[t] - 1}) for t in counts):
+            teams.append(counts)
+            if len(teams) > MAX_MODES:
+                break
+    return teams
+
+
+def build_instance(
+    project: Project,
+    options: SolveOptions,
+    *,
+    previous: Plan | None = None,
+    at_hours: float | None = None,
+) -> Instance:
+    """Integer data for the models; with ``previous`` and ``at_hours``, a replanning instance."""
+    unit = options.time_unit_hours
+    down = set(project.robots_down)
+    robots_of: dict[str, list[str]] = {t: [] for t in project.robot_types}
+    for r in project.robots:
+        if r.id not in down:
+            robots_of[r.type].append(r.id)
+    capacity = {t: len(ids) for t, ids in robots_of.items()}
+
+    at = 0
+    frozen: dict[str, FrozenTask] = {}
+    prev: dict[str, Previous] = {}
+    if previous is not None:
+        at = _units_down(at_hours or 0.0, unit)
+        keep = frozen_tasks(project, previous, at_hours or 0.0)
+        for a in previous.tasks:
+            if a.id not in project.tasks:
+                continue
+            start, end = round(a.start_hours / unit), round(a.end_hours / unit)
+            if a.id in keep:
+                after = tuple(project.tasks[a.id].after)
+                frozen[a.id] = FrozenTask(a.id, start, end, tuple(a.robots), after)
+            else:
+                prev[a.id] = Previous(start, end, tuple(a.robots))
+
+    tasks: dict[str, TaskData] = {}
+    for tid, task in project.tasks.items():
+        if tid in frozen:
+            continue
+        modes = tuple(
+            Mode(
+                team=tuple(sorted(team.items())),
+                duration=_units_up(task.duration_for(set(team)), unit),
+            )
+            for team in minimal_teams(task, project, capacity)
+        )
+        deadline = None
+        if task.deadline_hours is not None:
+            deadline = _units_down(task.deadline_hours, unit)
+        tasks[tid] = TaskData(
+            id=tid,
+            modes=modes,
+            release=max(_units_up(task.release_hours, unit), at),
+            deadline=deadline,
+            after=tuple(task.after),
+        )
+
+    longest = sum(max((m.duration for m in t.modes), default=0) for t in tasks.values())
+    latest = max(
+        [at, *(t.release for t in tasks.values()), *(f.end for f in frozen.values())], default=0
+    )
+    return Instance(
+        project=project,
+        options=options,
+        tasks=tasks,
+        frozen=frozen,
+        capacity=capacity,
+        robots_of=robots_of,
+        conflicts=[(a, b) for a, b in project.conflicts],
+        horizon=latest + longest,
+        at=at,
+        previous=prev,
+    )

@@ -1,0 +1,246 @@
+"""The pooled CP-SAT model: a task picks one minimal team (mode); each robot type is a pool.
+
+Robots of one type are identical, so instead of one Boolean per (task, robot) each type is
+a cumulative resource (NoOverlap when the pool has one robot). Specific robots are assigned
+after solving (``solver.assign``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import pairwise
+
+from ortools.sat.python import cp_model
+
+from sitetwin.solver.instance import Instance, Mode, TaskData
+from sitetwin.solver.symmetry import identical_copies
+
+__all__ = ["PooledModel"]
+
+LinearExpr = cp_model.LinearExpr
+
+
+@dataclass
+class _TaskVars:
+    start: cp_model.IntVar | int
+    end: cp_model.IntVar | int
+    interval: cp_model.IntervalVar
+    size: cp_model.IntVar | int
+    modes: list[tuple[Mode, cp_model.IntervalVar, cp_model.IntVar | int]] = field(
+        default_factory=list
+    )
+
+
+class PooledModel:
+    """Builds the model; each constraint family is one small method.
+
+    With ``soft=True`` releases, deadlines and conflicts are enforced by assumption literals,
+    so an infeasible instance can name a small set of them that cannot hold together.
+    """
+
+    def __init__(self, inst: Instance, *, soft: bool = False) -> None:
+        self.inst = inst
+        self.soft = soft
+        self.model = cp_model.CpModel()
+        self.assumptions: dict[int, str] = {}
+        self.vars: dict[str, _TaskVars] = {}
+        self.makespan = self.model.new_int_var(0, inst.horizon, "makespan")
+        self._add_task_variables()
+        self._add_frozen_tasks()
+        self._add_precedences()
+        self._add_windows()
+        self._add_resource_pools()
+        self._add_conflicts()
+        self._add_makespan()
+        self.robot_choice: dict[tuple[str, str], cp_model.IntVar] = {}
+        if inst.previous:
+            self._add_robot_choice()
+        elif not soft:
+            self._break_copy_symmetry()
+
+    # -- variables -------------------------------------------------------------------------
+
+    def _add_task_variables(self) -> None:
+        """Start/end per task, one optional interval per mode, exactly one mode chosen."""
+        m, h = self.model, self.inst.horizon
+        for t in self.inst.tasks.values():
+            lb = 0 if self.soft else t.release
+            durations = sorted({mode.duration for mode in t.modes})
+            start = m.new_int_var(lb, h, f"start[{t.id}]")
+            end = m.new_int_var(lb + durations[0], h, f"end[{t.id}]")
+            if len(t.modes) == 1:
+                interval = m.new_interval_var(start, durations[0], end, f"task[{t.id}]")
+                tv = _TaskVars(start, end, interval, durations[0], [(t.modes[0], interval, 1)])
+            else:
+                size = m.new_int_var_from_domain(
+                    cp_model.Domain.from_values(durations), f"duration[{t.id}]"
+                )
+                interval = m.new_interval_var(start, size, end, f"task[{t.id}]")
+                tv = _TaskVars(start, end, interval, size)
+                chosen = []
+                for k, mode in enumerate(t.modes):
+                    x = m.new_bool_var(f"mode[{t.id},{k}]")
+                    iv = m.new_optional_interval_var(
+                        start, mode.duration, end, x, f"task[{t.id},{k}]"
+                    )
+                    tv.modes.append((mode, iv, x))
+                    chosen.append(x)
+                m.add_exactly_one(chosen)
+            self.vars[t.id] = tv
+
+    def _add_frozen_tasks(self) -> None:
+        """Started work is constant: it only blocks successors, robots and conflicts."""
+        for f in self.inst.frozen.values():
+            iv = self.model.new_fixed_size_interval_var(f.start, f.end - f.start, f"frozen[{f.id}]")
+            self.vars[f.id] = _TaskVars(f.start, f.end, iv, f.end - f.start)
+
+    # -- constraints -----------------------------------------------------------------------
+
+    def _enforce(self, constraint: cp_model.Constraint, name: str) -> None:
+        if self.soft:
+            lit = self.model.new_bool_var(f"assume[{name}]")
+            constraint.only_enforce_if(lit)
+            self.assumptions[lit.index] = name
+
+    def _add_precedences(self) -> None:
+        """A task starts after each of its predecessors ends."""
+        for t in self.inst.tasks.values():
+            for pred in t.after:
+                self.model.add(self.vars[t.id].start >= self.vars[pred].end)
+
+    def _add_windows(self) -> None:
+        """Release times and deadlines (as assumptions when diagnosing)."""
+        for t in self.inst.tasks.values():
+            tv = self.vars[t.id]
+            if self.soft and t.release > 0:
+                kind = "replanning time" if t.release == self.inst.at else "earliest start"
+                self._enforce(self.model.add(tv.start >= t.release), f"{kind} of {t.id}")
+            if t.deadline is not None:
+                self._enforce(self.model.add(tv.end <= t.deadline), f"deadline of {t.id}")
+
+    def _add_resource_pools(self) -> None:
+        """Per robot type: a cumulative of the modes using it (NoOverlap for one robot)."""
+        inst = self.inst
+        for rtype, cap in inst.capacity.items():
+            demands: list[tuple[cp_model.IntervalVar, int]] = []
+            for tid in inst.tasks:
+                for mode, iv, _ in self.vars[tid].modes:
+                    if n := mode.uses(rtype):
+                        demands.append((iv, n))
+            up = set(inst.robots_of[rtype])
+            for f in inst.frozen.values():
+                n = sum(1 for r in f.robots if r in up)
+                if n and f.end > inst.at:
+                    lo = max(f.start, inst.at)
+                    iv = self.model.new_fixed_size_interval_var(lo, f.end - lo, f"busy[{f.id}]")
+                    demands.append((iv, n))
+            if not demands or sum(n for _, n in demands) <= cap:
+                continue
+            if cap == 1:
+                self.model.add_no_overlap([iv for iv, _ in demands])
+            else:
+                self.model.add_cumulative([iv for iv, _ in demands], [n for _, n in demands], cap)
+
+    def _add_conflicts(self) -> None:
+        """Conflicting tasks never overlap: one NoOverlap per clique of the conflict graph."""
+        if self.soft:
+            for a, b in self.inst.conflicts:
+                va, vb = self.vars[a], self.vars[b]
+                order = self.model.new_bool_var(f"order[{a},{b}]")
+                lit = self.model.new_bool_var(f"assume[conflict {a}/{b}]")
+                self.model.add(va.end <= vb.start).only_enforce_if([lit, order])
+                self.model.add(vb.end <= va.start).only_enforce_if([lit, ~order])
+                self.assumptions[lit.index] = f"conflict {a}/{b}"
+            return
+        for clique in conflict_cliques(self.inst.conflicts):
+            self.model.add_no_overlap([self.vars[t].interval for t in clique])
+
+    def _add_makespan(self) -> None:
+        for tv in self.vars.values():
+            self.model.add(self.makespan >= tv.end)
+
+    def _add_robot_choice(self) -> None:
+        """Replanning only: pick specific robots, so the penalty counts real robot swaps.
+
+        Each robot is a NoOverlap of the tasks it may do (started work on it included).
+        """
+        m, inst = self.model, self.inst
+        per_robot: dict[str, list[cp_model.IntervalVar]] = {}
+        for tid in inst.tasks:
+            tv = self.vars[tid]
+            for rtype in {t for mode, _, _ in tv.modes for t, _ in mode.team}:
+                need = sum(x * mode.uses(rtype) for mode, _, x in tv.modes)
+                ys = []
+                for r in inst.robots_of[rtype]:
+                    y = m.new_bool_var(f"robot[{tid},{r}]")
+                    iv = m.new_optional_interval_var(tv.start, tv.size, tv.end, y, f"on[{tid},{r}]")
+                    per_robot.setdefault(r, []).append(iv)
+                    self.robot_choice[tid, r] = y
+                    ys.append(y)
+                m.add(sum(ys) == need)
+        for f in inst.frozen.values():
+            for r in f.robots:
+                if r in per_robot and f.end > inst.at:
+                    lo = max(f.start, inst.at)
+                    per_robot[r].append(
+                        m.new_fixed_size_interval_var(lo, f.end - lo, f"held[{f.id},{r}]")
+                    )
+        for intervals in per_robot.values():
+            if len(intervals) > 1:
+                m.add_no_overlap(intervals)
+
+    def _break_copy_symmetry(self) -> None:
+        """Identical copies of a task group are interchangeable: order them by one task."""
+        for chain in identical_copies(self.inst):
+            for a, b in pairwise(chain):
+                self.model.add(self.vars[a].start <= self.vars[b].start)
+
+    # -- objective -------------------------------------------------------------------------
+
+    def team_size(self) -> LinearExpr:
+        """Robots over all tasks (frozen ones count as constants, so objectives compare)."""
+        frozen = sum(len(f.robots) for f in self.inst.frozen.values())
+        terms = [x * m.size for tv in self.vars.values() for m, _, x in tv.modes]
+        return cp_model.LinearExpr.sum([frozen, *terms])
+
+    def sum_end(self) -> LinearExpr:
+        return cp_model.LinearExpr.sum([tv.end for tv in self.vars.values()])
+
+    def deviation(self) -> tuple[LinearExpr, LinearExpr]:
+        """Paper's replanning penalty: (robot assignment changes, sum |d start| + |d end|)."""
+        m = self.model
+        dx: list[cp_model.LinearExprT] = []
+        dt: list[cp_model.LinearExprT] = []
+        for tid, old in self.inst.previous.items():
+            tv = self.vars[tid]
+            for which, var, was in (("start", tv.start, old.start), ("end", tv.end, old.end)):
+                d = m.new_int_var(0, self.inst.horizon + abs(was), f"d{which}[{tid}]")
+                m.add(d >= var - was)
+                m.add(d >= was - var)
+                dt.append(d)
+            chosen = {r: y for (t, r), y in self.robot_choice.items() if t == tid}
+            dx += [y for r, y in chosen.items() if r not in old.robots]
+            dx += [1 - chosen[r] if r in chosen else 1 for r in old.robots]
+        return cp_model.LinearExpr.sum(dx), cp_model.LinearExpr.sum(dt)
+
+    def task(self, tid: str) -> TaskData:
+        return self.inst.tasks[tid]
+
+
+def conflict_cliques(pairs: list[tuple[str, str]]) -> list[list[str]]:
+    """Cover the conflict edges with cliques (greedy), so each becomes one NoOverlap."""
+    adj: dict[str, set[str]] = {}
+    for a, b in pairs:
+        adj.setdefault(a, set()).add(b)
+        adj.setdefault(b, set()).add(a)
+    uncovered = {frozenset(p) for p in pairs}
+    cliques: list[list[str]] = []
+    while uncovered:
+        a, b = sorted(min(uncovered, key=sorted))
+        clique = [a, b]
+        for c in sorted(adj[a] & adj[b], key=lambda n: -len(adj[n])):
+            if all(c in adj[x] for x in clique):
+                clique.append(c)
+        cliques.append(clique)
+        uncovered -= {frozenset((x, y)) for x in clique for y in clique if x != y}
+    return cliques
