@@ -158,12 +158,13 @@ _PALETTE = (
 )
 
 
-def _colour(project: Project, tid: str) -> str:
+def _colours(project: Project) -> dict[str, str]:
     """A stable colour per catalogue task, so copies (``T8.2``) look like their template."""
-    task = project.tasks.get(tid)
-    base = (task.template if task and task.template else None) or tid
     order = {t: i for i, t in enumerate(project.tasks)}
-    return _PALETTE[order.get(base, len(order)) % len(_PALETTE)]
+    return {
+        tid: _PALETTE[order.get(task.template or tid, order[tid]) % len(_PALETTE)]
+        for tid, task in project.tasks.items()
+    }
 
 
 def svg_gantt(project: Project, plan: Plan) -> str:
@@ -176,6 +177,7 @@ def svg_gantt(project: Project, plan: Plan) -> str:
     height = top + lane_h * len(rows) + bottom
     total_w = left + chart_w + right
     by_id = {a.id: a for a in reversed(plan.tasks)}
+    colours = _colours(project)
 
     def x(t: float) -> float:
         return round(left + t * scale, 2)
@@ -211,7 +213,7 @@ def svg_gantt(project: Project, plan: Plan) -> str:
     out.append(f'<text class="unit" x="{left - 8}" y="{top - 8}" text-anchor="end">hours</text>')
 
     for i, lane in enumerate(rows):
-        y = top + i * lane_h + (lane_h - bar_h) / 2
+        by = top + i * lane_h + (lane_h - bar_h) / 2
         for bar in lane.bars:
             a: Assignment | None = by_id.get(bar.task)
             team = ", ".join(a.robots) if a else lane.robot
@@ -221,12 +223,13 @@ def svg_gantt(project: Project, plan: Plan) -> str:
             out.append(f'<g class="task" data-task={quoteattr(bar.task)}>')
             out.append(f"<title>{escape(hover)}</title>")
             out.append(
-                f'<rect class="bar" x="{bx}" y="{y}" width="{bw}" height="{bar_h}" rx="3" '
-                f'fill="{_colour(project, bar.task)}" stroke="#333333" stroke-width="0.6"/>'
+                f'<rect class="bar" x="{bx}" y="{by}" width="{bw}" height="{bar_h}" rx="3" '
+                f'fill="{colours.get(bar.task, _PALETTE[-1])}" '
+                'stroke="#333333" stroke-width="0.6"/>'
             )
             if len(bar.task) * 6.5 + 4 <= bw:
                 out.append(
-                    f'<text x="{round(bx + bw / 2, 2)}" y="{y + bar_h / 2 + 4}" '
+                    f'<text x="{round(bx + bw / 2, 2)}" y="{by + bar_h / 2 + 4}" '
                     f'text-anchor="middle" pointer-events="none">{escape(bar.task)}</text>'
                 )
             out.append("</g>")
