@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import yaml
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, Field, ValidationError
 
 from sitetwin.domain.models import Plan, Project
 from sitetwin.errors import FileFormatError, InputError
 
 __all__ = [
     "dump_project",
+    "load_fleet",
     "load_plan",
     "load_project",
     "parse_document",
@@ -131,6 +132,18 @@ def load_plan(path: str | Path) -> Plan:
     """A plan file: the ``--json`` output of ``sitetwin solve`` (extra keys ignored)."""
     text, data = read_document(path)
     return validate_document(Plan, data, text, str(path))
+
+
+class _Fleet(BaseModel):
+    fleet: dict[str, Annotated[int, Field(ge=0)]]
+
+
+def load_fleet(path: str | Path) -> dict[str, int]:
+    """A fleet file: ``{fleet: {R1: 2, R2: 1}}`` or just ``{R1: 2, R2: 1}``."""
+    text, data = read_document(path)
+    if isinstance(data, dict) and "fleet" not in data:
+        data = {"fleet": data}
+    return validate_document(_Fleet, data, text, str(path)).fleet
 
 
 def dump_project(project: Project, fmt: str = "yaml") -> str:

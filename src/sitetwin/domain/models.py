@@ -131,6 +131,10 @@ class Project(_Frozen):
         down = set(self.robots_down)
         return sum(1 for r in self.robots if r.type == robot_type and r.id not in down)
 
+    def with_fleet(self, fleet: dict[str, int]) -> Project:
+        """The same project with another fleet (robot counts per type); validated again."""
+        return Project.model_validate({**self.model_dump(), "fleet": fleet, "robots_down": []})
+
     @cached_property
     def successors(self) -> dict[str, list[str]]:
         succ: dict[str, list[str]] = {t: [] for t in self.tasks}

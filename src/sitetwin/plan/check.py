@@ -99,8 +99,10 @@ def check(
     """Every rule ``plan`` breaks for ``project``; empty when the plan is valid.
 
     With ``previous`` and ``at_hours`` the plan is checked as a replan at ``at_hours``:
-    tasks frozen in ``previous`` must be kept exactly and are exempt from release, deadline
-    and down-robot rules (they already happened); every other task must start at or after
+    tasks frozen in ``previous`` must be kept exactly and are exempt from coverage, duration,
+    release, deadline and down-robot rules (they already happened, possibly under the old
+    project: a change to a running task does not rewrite its past); every other task must
+    start at or after
     ``at_hours``.
     """
     if (previous is None) != (at_hours is None):
@@ -206,7 +208,7 @@ def _check_entry(project: Project, a: Assignment, frozen: bool, out: list[Violat
 
     team = [rid for rid in dict.fromkeys(a.robots) if rid in robots]
     types = {robots[rid].type for rid in team}
-    if a.robots:
+    if a.robots and not frozen:
         provided: Counter[str] = Counter()
         for rid in team:
             provided.update(project.robot_types[robots[rid].type].capabilities)
@@ -224,7 +226,7 @@ def _check_entry(project: Project, a: Assignment, frozen: bool, out: list[Violat
 
     expected = task.duration_for(types)
     actual = a.end_hours - a.start_hours
-    if abs(actual - expected) > EPS:
+    if not frozen and abs(actual - expected) > EPS:
         add(
             ViolationKind.DURATION,
             f"task {tid} runs {_h(actual)} h ({_span(a)}) but takes {_h(expected)} h "

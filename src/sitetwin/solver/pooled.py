@@ -43,6 +43,7 @@ class PooledModel:
         self.soft = soft
         self.model = cp_model.CpModel()
         self.assumptions: dict[int, str] = {}
+        self.assumption_literals: list[cp_model.IntVar] = []
         self.vars: dict[str, _TaskVars] = {}
         self.makespan = self.model.new_int_var(0, inst.horizon, "makespan")
         self._add_task_variables()
@@ -101,6 +102,7 @@ class PooledModel:
             lit = self.model.new_bool_var(f"assume[{name}]")
             constraint.only_enforce_if(lit)
             self.assumptions[lit.index] = name
+            self.assumption_literals.append(lit)
 
     def _add_precedences(self) -> None:
         """A task starts after each of its predecessors ends."""
@@ -151,6 +153,7 @@ class PooledModel:
                 self.model.add(va.end <= vb.start).only_enforce_if([lit, order])
                 self.model.add(vb.end <= va.start).only_enforce_if([lit, ~order])
                 self.assumptions[lit.index] = f"conflict {a}/{b}"
+                self.assumption_literals.append(lit)
             return
         for clique in conflict_cliques(self.inst.conflicts):
             self.model.add_no_overlap([self.vars[t].interval for t in clique])

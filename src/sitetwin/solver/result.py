@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from enum import StrEnum
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict
 
@@ -52,3 +53,18 @@ class Result(BaseModel):
     @property
     def makespan_hours(self) -> float | None:
         return self.plan.makespan_hours if self.plan else None
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``--json`` output: status, figures and one row per task, ordered by start."""
+        return {
+            "status": self.status.value,
+            "makespan_hours": self.makespan_hours,
+            "objective": self.objective,
+            "bound": self.bound,
+            "gap": self.gap,
+            "wall_s": round(self.wall_s, 4),
+            "variables": self.size.variables,
+            "constraints": self.size.constraints,
+            "message": self.message,
+            "tasks": [a.model_dump() for a in self.plan.tasks] if self.plan else [],
+        }

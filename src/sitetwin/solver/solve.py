@@ -200,7 +200,7 @@ class _Solve:
     def _infeasible(self, pm: PooledModel) -> Result:
         """Name a small set of windows / conflicts that cannot hold together."""
         soft = PooledModel(self.inst, soft=True)
-        soft.model.add_assumptions(list(soft.assumptions))
+        soft.model.add_assumptions(soft.assumption_literals)
         s = self._solver(min(self._left(), 10.0))
         s.parameters.num_workers = 1
         st = s.solve(soft.model)

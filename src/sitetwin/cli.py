@@ -1,0 +1,227 @@
+"""The ``sitetwin`` command line: thin typer commands over domain, changes, solver and plan.
+
+Exit codes: 0 ok, 1 infeasible (or a plan with violations), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any, NoReturn
+
+import typer
+from pydantic import ValidationError
+from rich.console import Console
+from rich.table import Table
+
+from sitetwin import __version__
+from sitetwin.changes import apply, load_changes
+from sitetwin.domain import Plan, Project, load_plan, load_project
+from sitetwin.domain.io import load_fleet
+from sitetwin.errors import SiteTwinError
+from sitetwin.plan.check import check as check_plan
+from sitetwin.plan.gantt import svg_gantt, text_gantt
+from sitetwin.solver import Result, SolveOptions, Status, Weights, solve
+
+__all__ = ["app", "main"]
+
+EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT = 0, 1, 2
+
+app = typer.Typer(
+    name="sitetwin",
+    help="Plan, replan and check robot-fleet schedules for construction sites.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+out = Console(highlight=False)
+err = Console(stderr=True, highlight=False)
+
+ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
+TimeLimitOpt = Annotated[float, typer.Option(help="Solver time limit in seconds.")]
+WorkersOpt = Annotated[int, typer.Option(help="CP-SAT worker threads.")]
+SeedOpt = Annotated[int, typer.Option(help="Random seed of the solver.")]
+LexOpt = Annotated[
+    bool, typer.Option("--lexicographic", help="Makespan first, then the rest with it fixed.")
+]
+FleetOpt = Annotated[
+    Path | None, typer.Option(help="Fleet file (robot counts per type) replacing the project's.")
+]
+GanttOpt = Annotated[Path | None, typer.Option(help="Write an SVG Gantt chart here.")]
+UnitOpt = Annotated[float, typer.Option(help="Model time unit in minutes.")]
+
+
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
+    err.print(f"error: {message}", markup=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def _project(path: Path, fleet: Path | None) -> Project:
+    project = load_project(path)
+    return project.with_fleet(load_fleet(fleet)) if fleet else project
+
+
+def _options(
+    time_limit: float, workers: int, seed: int, lexicographic: bool, unit: float
+) -> SolveOptions:
+    try:
+        return SolveOptions(
+            time_limit_s=time_limit,
+            workers=workers,
+            seed=seed,
+            lexicographic=lexicographic,
+            time_unit_hours=unit / 60,
+            weights=Weights(),
+        )
+    except ValidationError as e:
+        first = e.errors()[0]
+        _fail(f"{'.'.join(map(str, first['loc'])) or 'options'}: {first['msg']}")
+
+
+def _print_plan(project: Project, result: Result) -> None:
+    if result.plan is None:
+        return
+    table = Table(title=f"{project.name}: plan", title_justify="left")
+    for col in ("task", "name", "start h", "end h", "robots"):
+        table.add_column(col, justify="right" if col.endswith(" h") else "left")
+    for a in result.plan.tasks:
+        task = project.tasks[a.id]
+        table.add_row(
+            a.id, task.label, f"{a.start_hours:g}", f"{a.end_hours:g}", ", ".join(a.robots)
+        )
+    out.print(table)
+    out.print(text_gantt(project, result.plan), markup=False, highlight=False)
+
+
+def _summary(result: Result) -> str:
+    parts = [f"status {result.status.value}"]
+    if result.plan is not None:
+        parts.append(f"makespan {result.makespan_hours:g} h")
+        parts.append(f"objective {result.objective:g} (bound {result.bound:g})")
+    parts.append(f"solved in {result.wall_s:.3f} s")
+    parts.append(f"{result.size.variables} variables, {result.size.constraints} constraints")
+    return ", ".join(parts)
+
+
+def _report(
+    project: Project, result: Result, as_json: bool, extra: dict[str, Any], gantt: Path | None
+) -> None:
+    if gantt and result.plan is not None:
+        gantt.write_text(svg_gantt(project, result.plan), encoding="utf-8")
+    if as_json:
+        out.print_json(json.dumps({**result.to_json(), **extra}))
+    else:
+        _print_plan(project, result)
+        out.print(_summary(result), markup=False)
+        for key, value in extra.items():
+            out.print(f"{key}: {', '.join(value) if value else 'none'}", markup=False)
+    if result.message and result.status is Status.INFEASIBLE:
+        err.print(f"infeasible: {result.message}", markup=False, soft_wrap=True)
+    if result.status is Status.INFEASIBLE:
+        raise typer.Exit(EXIT_INFEASIBLE)
+    if result.plan is None:
+        raise typer.Exit(EXIT_INFEASIBLE)
+
+
+@app.command("solve")
+def solve_cmd(
+    project_file: ProjectArg,
+    as_json: JsonOpt = False,
+    time_limit: TimeLimitOpt = 60.0,
+    lexicographic: LexOpt = False,
+    gantt: GanttOpt = None,
+    workers: WorkersOpt = 2,
+    seed: SeedOpt = 0,
+    fleet: FleetOpt = None,
+    time_unit: UnitOpt = 1.0,
+) -> None:
+    """Find an optimal plan: makespan first, then total completion time and team size."""
+    project = _project(project_file, fleet)
+    result = solve(project, _options(time_limit, workers, seed, lexicographic, time_unit))
+    _report(project, result, as_json, {}, gantt)
+
+
+def changed_tasks(old: Plan, new: Plan) -> list[str]:
+    """Tasks whose times or robots differ between two plans (new or dropped tasks included)."""
+    before, after = old.by_id, new.by_id
+    ids = [a.id for a in new.tasks] + [i for i in before if i not in after]
+    return [
+        i
+        for i in ids
+        if i not in before
+        or i not in after
+        or (before[i].start_hours, before[i].end_hours, sorted(before[i].robots))
+        != (after[i].start_hours, after[i].end_hours, sorted(after[i].robots))
+    ]
+
+
+@app.command("replan")
+def replan_cmd(
+    project_file: ProjectArg,
+    plan: Annotated[Path, typer.Option(help="The plan being executed (solve --json output).")],
+    at: Annotated[float, typer.Option(help="Replanning time T_R in hours from the start.")],
+    changes: Annotated[
+        Path | None, typer.Option(help="Changes (the paper's JSON format or ours).")
+    ] = None,
+    as_json: JsonOpt = False,
+    time_limit: TimeLimitOpt = 60.0,
+    lexicographic: LexOpt = False,
+    gantt: GanttOpt = None,
+    workers: WorkersOpt = 2,
+    seed: SeedOpt = 0,
+    fleet: FleetOpt = None,
+    time_unit: UnitOpt = 1.0,
+) -> None:
+    """Replan at time AT: started work is frozen, deviations from PLAN are penalised."""
+    if at < 0:
+        _fail("--at: must be >= 0")
+    project = _project(project_file, fleet)
+    previous = load_plan(plan)
+    if changes is not None:
+        project = apply(project, load_changes(changes))
+    options = _options(time_limit, workers, seed, lexicographic, time_unit)
+    result = solve(project, options, previous=previous, at_hours=at)
+    extra = {"changed": changed_tasks(previous, result.plan)} if result.plan else {}
+    _report(project, result, as_json, extra, gantt)
+
+
+@app.command("check")
+def check_cmd(
+    project_file: ProjectArg,
+    plan_file: Annotated[Path, typer.Argument(help="Plan to check (solve --json output).")],
+    previous: Annotated[
+        Path | None, typer.Option(help="The plan it replans (checks frozen work).")
+    ] = None,
+    at: Annotated[float | None, typer.Option(help="Replanning time in hours.")] = None,
+    fleet: FleetOpt = None,
+) -> None:
+    """Check a plan against the project independently of the solver; non-zero on violations."""
+    if (previous is None) != (at is None):
+        _fail("--previous and --at go together")
+    project = _project(project_file, fleet)
+    plan = load_plan(plan_file)
+    old = load_plan(previous) if previous else None
+    violations = check_plan(project, plan, previous=old, at_hours=at)
+    for v in violations:
+        out.print(f"{v.kind.value}: {v.message}", markup=False, soft_wrap=True)
+    if violations:
+        out.print(f"{len(violations)} violation(s)", markup=False)
+        raise typer.Exit(EXIT_INFEASIBLE)
+    out.print(f"ok: {len(plan.tasks)} tasks, makespan {plan.makespan_hours:g} h", markup=False)
+
+
+@app.command("version")
+def version_cmd() -> None:
+    """Print the version."""
+    out.print(__version__)
+
+
+def main() -> None:
+    """Console entry point: typed errors become one line on stderr and exit code 2."""
+    try:
+        app()
+    except SiteTwinError as e:
+        err.print(f"error: {e}", markup=False, soft_wrap=True)
+        sys.exit(EXIT_BAD_INPUT)
