@@ -1,0 +1,603 @@
+"""The offline backend: clauses -> cues -> arguments by position -> checked changes.
+
+Deterministic, no network, no model weights. Where the text does not settle an argument (an
+ambiguous task, a robot without a type, a delay without an amount) it asks a question; a
+change that would not apply to the project becomes a question too, so what it returns can
+always be applied as a whole.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from itertools import combinations
+
+from sitetwin.changes import (
+    AddConflict,
+    AddDependency,
+    Change,
+    RemoveConflict,
+    RemoveDependency,
+    RobotCount,
+    RobotDown,
+    RobotUp,
+    SetDeadline,
+    SetDuration,
+    SetEarliestStart,
+    ShiftStart,
+    apply_one,
+    describe,
+)
+from sitetwin.domain.models import Project
+from sitetwin.errors import InputError
+from sitetwin.nl.clauses import Clause, split_clauses
+from sitetwin.nl.cues import Cue, Kind, find_cues
+from sitetwin.nl.linking import Linker, RobotMention, TaskMention
+from sitetwin.nl.model import Clarification, Extracted, Interpretation
+from sitetwin.nl.text import normalise
+
+__all__ = ["interpret_rules"]
+
+BASE_CONFIDENCE = 0.95
+WEAK_CUE = 0.85
+CARRIED = 0.85
+HEDGED = 0.85
+MIN_CONFIDENCE = 0.5
+
+_NEGATION = re.compile(r"\b(?:not|never|cannot|hardly|neither|nor)\b|n't\b|\bno\b(?!\s*,)")
+_HEDGE = re.compile(
+    r"\b(?:might|maybe|possibly|perhaps|probably|likely|unlikely|not\s+sure|unsure|i\s+think"
+    r"|i\s+guess|apparently|could)\b"
+)
+_HYPOTHETICAL = re.compile(
+    r"\b(?:if|unless|suppose|supposing|assuming|in\s+case|what\s+if|whether|imagine"
+    r"|hypothetically|would\s+it)\b"
+)
+_INTERROGATIVE = re.compile(
+    r"^(?:can|could|will|would|shall|should|is|are|was|were|do|does|did|has|have|had|what|when"
+    r"|where|why|how|which|who|whose|isn't|aren't|doesn't|don't|won't)\b"
+)
+_POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please)\b")
+_DIRECTIVE = re.compile(
+    r"\b(?:must|should|has\s+to|have\s+to|had\s+to|needs?\s+to|need|needs|required|requires?"
+    r"|request(?:ed|s)?|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please"
+    r"|let's|let\s+us|schedule|prefer(?:s|red)?|asked|asks|is\s+to|are\s+to|ought\s+to|shall"
+    r"|demands?|demanded|mandatory|necessary|can't|cannot|can\s+not|mustn't|shouldn't|keep)\b"
+)
+_IMPERATIVE = re.compile(
+    r"^(?:do|complete|finish|schedule|put|make|start|begin|run|perform|get|plan|have|keep|let)\b"
+)
+_COORDINATION = re.compile(r"^(?:\s*(?:,|and|or|as\s+well\s+as|&|plus)\s*)+(?:the\s+|both\s+)?$")
+
+_SUBJECT_KINDS = frozenset(
+    {
+        Kind.DURATION,
+        Kind.DURATION_DELTA,
+        Kind.DURATION_FACTOR,
+        Kind.DURATION_VAGUE,
+        Kind.SHIFT,
+        Kind.SHIFT_VAGUE,
+        Kind.EARLIEST,
+        Kind.DEADLINE,
+        Kind.DEADLINE_LIFT,
+        Kind.CLOCK,
+    }
+)
+_ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK})
+_FAMILY = {
+    Kind.DURATION: "duration",
+    Kind.DURATION_DELTA: "duration",
+    Kind.DURATION_FACTOR: "duration",
+    Kind.DURATION_VAGUE: "duration",
+    Kind.SHIFT: "shift",
+    Kind.SHIFT_VAGUE: "shift",
+    Kind.EARLIEST: "shift",
+    Kind.DEADLINE: "deadline",
+    Kind.DEADLINE_LIFT: "deadline",
+    Kind.CLOCK: "deadline",
+}
+
+
+@dataclass
+class _Draft:
+    change: Change
+    span: tuple[int, int]
+    confidence: float
+
+
+@dataclass
+class _ClauseView:
+    clause: Clause
+    tasks: list[TaskMention]
+    robots: list[RobotMention]
+    cues: list[Cue]
+    skipped: bool
+
+
+@dataclass
+class _Reader:
+    """One pass over one text."""
+
+    original: str
+    project: Project
+    text: str = ""
+    linker: Linker = field(init=False)
+    out: list[_Draft | Clarification] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.text = normalise(self.original)
+        self.linker = Linker(self.project)
+
+    # ------------------------------------------------------------------------ outputs
+
+    def _span(self, *spans: tuple[int, int] | None) -> tuple[int, int]:
+        real = [s for s in spans if s is not None]
+        return min(s for s, _ in real), max(e for _, e in real)
+
+    def ask(
+        self,
+        question: str,
+        span: tuple[int, int],
+        candidates: Sequence[str] = (),
+        about: str = "task",
+    ) -> None:
+        self.out.append(
+            Clarification.model_validate(
+                {
+                    "question": question,
+                    "span": span,
+                    "text": self.original[span[0] : span[1]],
+                    "candidates": list(candidates),
+                    "about": about,
+                }
+            )
+        )
+
+    def emit(self, change: Change, span: tuple[int, int], confidence: float) -> None:
+        self.out.append(_Draft(change, span, round(max(0.0, min(1.0, confidence)), 3)))
+
+    def quote(self, span: tuple[int, int]) -> str:
+        return self.original[span[0] : span[1]]
+
+    def ask_task(self, mention: TaskMention) -> None:
+        options = ", ".join(self.linker.label(c) for c in mention.candidates)
+        span = (mention.start, mention.end)
+        self.ask(
+            f"Which task do you mean by {self.quote(span)!r}: {options}?", span, mention.candidates
+        )
+
+    # ---------------------------------------------------------------------------- pass
+
+    def run(self) -> None:
+        views = [self._view(c) for c in split_clauses(self.text)]
+        history: list[TaskMention] = []
+        for i, view in enumerate(views):
+            if view.skipped:
+                continue
+            c = view.clause
+            seen: set[tuple[str, ...]] = set()
+            for j, cue in enumerate(view.cues):
+                lo = view.cues[j - 1].end if j else c.start
+                hi = view.cues[j + 1].start if j + 1 < len(view.cues) else c.end
+                if self._negated(cue, lo):
+                    continue
+                if cue.weak and not self._directive(c):
+                    continue
+                conf = BASE_CONFIDENCE * (WEAK_CUE if cue.weak else 1.0)
+                if self._hedged(c, cue):
+                    conf *= HEDGED
+                if cue.kind in _SUBJECT_KINDS:
+                    if self._vague_settled(cue, views, i):
+                        continue
+                    self._subject_cue(cue, view, history, lo, hi, conf, seen)
+                elif cue.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE):
+                    self._dependency(cue, view, history, lo, hi, conf)
+                elif cue.kind in (Kind.DEP_REMOVE_PAIR, Kind.CONFLICT_ADD, Kind.CONFLICT_REMOVE):
+                    prev = (
+                        views[i - 1] if i and views[i - 1].clause.sentence == c.sentence else None
+                    )
+                    self._pairs(cue, view, prev, lo, hi, conf)
+                else:
+                    self._robot(cue, view, lo, hi, conf, seen)
+            history.extend(view.tasks)
+
+    def _view(self, clause: Clause) -> _ClauseView:
+        t = self.text
+        robots = self.linker.robots(t, clause.start, clause.end)
+        masked = [(r.start, r.end) for r in robots]
+        tasks = self.linker.tasks(t, clause.start, clause.end, masked)
+        cues = [
+            c
+            for c in find_cues(t, clause.start, clause.end)
+            if (robots or c.kind not in _ROBOT_KINDS) and (not c.weak or self._directive(clause))
+        ]
+        body = clause.text
+        asked = clause.question or bool(_INTERROGATIVE.match(body))
+        skipped = (asked and not _POLITE.search(body)) or bool(_HYPOTHETICAL.search(body))
+        return _ClauseView(clause, tasks, robots, cues, skipped)
+
+    def _negated(self, cue: Cue, lo: int) -> bool:
+        before = self.text[lo : cue.start]
+        words = before.split()[-3:]
+        return bool(_NEGATION.search(" ".join(words)))
+
+    def _directive(self, clause: Clause) -> bool:
+        return bool(_DIRECTIVE.search(clause.text) or _IMPERATIVE.match(clause.text))
+
+    def _hedged(self, clause: Clause, cue: Cue) -> bool:
+        outside = self.text[clause.start : cue.start] + " " + self.text[cue.end : clause.end]
+        return bool(_HEDGE.search(outside))
+
+    def _vague_settled(self, cue: Cue, views: list[_ClauseView], i: int) -> bool:
+        """A vague "is delayed" next to a precise "an hour late" says nothing more."""
+        if cue.kind not in (Kind.DURATION_VAGUE, Kind.SHIFT_VAGUE):
+            return False
+        family = _FAMILY[cue.kind]
+        near = [*views[i].cues, *(views[i + 1].cues if i + 1 < len(views) else [])]
+        return any(
+            _FAMILY.get(c.kind) == family and c.kind not in (Kind.DURATION_VAGUE, Kind.SHIFT_VAGUE)
+            for c in near
+        )
+
+    # ------------------------------------------------------------------ subject cues
+
+    def _subject(
+        self,
+        cue: Cue,
+        view: _ClauseView,
+        history: list[TaskMention],
+        lo: int,
+        hi: int,
+    ) -> tuple[TaskMention, bool] | None:
+        """The task a cue is about: inside it, else just before it, else after, else earlier."""
+        tasks = view.tasks
+        inside = [m for m in tasks if m.start < cue.end and cue.start < m.end]
+        if inside:
+            return inside[0], False
+        before = [m for m in tasks if m.start >= lo and m.end <= cue.start]
+        if before:
+            heads = [m for m in before if not m.modifier]
+            return (heads or before)[-1], False
+        after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
+        if after:
+            return after[0], False
+        if view.robots or cue.kind is Kind.CLOCK:
+            return None
+        earlier = [m for m in tasks if m.end <= cue.start] or history
+        if earlier:
+            return earlier[-1], True
+        return None
+
+    def _subject_cue(
+        self,
+        cue: Cue,
+        view: _ClauseView,
+        history: list[TaskMention],
+        lo: int,
+        hi: int,
+        conf: float,
+        seen: set[tuple[str, ...]],
+    ) -> None:
+        found = self._subject(cue, view, history, lo, hi)
+        cue_span = (cue.start, cue.end)
+        if found is None:
+            if view.robots or cue.kind is Kind.CLOCK:
+                return
+            self.ask(
+                f"Which task does {self.quote(cue_span)!r} refer to?",
+                cue_span,
+                self.linker.originals(),
+            )
+            return
+        mention, carried = found
+        span = cue_span if carried else self._span(cue_span, (mention.start, mention.end))
+        if mention.ambiguous:
+            self.ask_task(mention)
+            return
+        key = (_FAMILY[cue.kind], *mention.targets)
+        if key in seen:
+            return
+        seen.add(key)
+        conf *= mention.confidence * (CARRIED if carried else 1.0)
+        for tid in mention.targets:
+            self._subject_change(cue, tid, span, conf)
+
+    def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
+        task = self.project.tasks[tid]
+        label = self.linker.label(tid)
+        v = cue.value
+        match cue.kind:
+            case Kind.DURATION if v is not None:
+                self._duration(tid, v, span, conf)
+            case Kind.DURATION_DELTA if v is not None:
+                self._duration(tid, task.duration_hours + v, span, conf)
+            case Kind.DURATION_FACTOR if v is not None:
+                self._duration(tid, task.duration_hours * v, span, conf)
+            case Kind.SHIFT if v is not None:
+                self.emit(ShiftStart(task=tid, hours=v), span, conf)
+            case Kind.EARLIEST if v is not None:
+                self.emit(SetEarliestStart(task=tid, hours=v), span, conf)
+            case Kind.DEADLINE if v is not None and v > 0:
+                self.emit(SetDeadline(task=tid, hours=v), span, conf)
+            case Kind.DEADLINE_LIFT:
+                self.emit(SetDeadline(task=tid, hours=None), span, conf)
+            case Kind.DURATION_VAGUE:
+                self.ask(f"How long will {label} take now?", span, [tid], "amount")
+            case Kind.SHIFT_VAGUE:
+                self.ask(f"By how many hours is {label} delayed?", span, [tid], "amount")
+            case Kind.CLOCK:
+                self.ask(
+                    f"{self.quote((cue.start, cue.end))!r} is a clock time, but the plan counts "
+                    f"hours from its start: which hour from the start is meant for {label}?",
+                    span,
+                    [tid],
+                    "time",
+                )
+
+    def _duration(self, tid: str, hours: float, span: tuple[int, int], conf: float) -> None:
+        hours = round(hours, 6)
+        if hours <= 0:
+            self.ask(
+                f"That leaves {self.linker.label(tid)} no time: how long will it take?",
+                span,
+                [tid],
+                "amount",
+            )
+            return
+        self.emit(SetDuration(task=tid, hours=hours), span, conf)
+
+    # ------------------------------------------------------------------ dependencies
+
+    def _group(
+        self, tasks: list[TaskMention], anchor: TaskMention, leftwards: bool
+    ) -> list[TaskMention]:
+        """The anchor and the mentions coordinated with it ("drilling and wiring")."""
+        ordered = sorted(tasks, key=lambda m: m.start)
+        i = ordered.index(anchor)
+        group = [anchor]
+        step = -1 if leftwards else 1
+        j = i
+        while 0 <= j + step < len(ordered):
+            a, b = (ordered[j + step], ordered[j]) if leftwards else (ordered[j], ordered[j + step])
+            if not _COORDINATION.match(self.text[a.end : b.start]):
+                break
+            group.append(ordered[j + step])
+            j += step
+        return sorted(group, key=lambda m: m.start)
+
+    def _dependency(
+        self,
+        cue: Cue,
+        view: _ClauseView,
+        history: list[TaskMention],
+        lo: int,
+        hi: int,
+        conf: float,
+    ) -> None:
+        tasks = view.tasks
+        before = [m for m in tasks if m.start >= lo and m.end <= cue.start]
+        after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
+        if cue.weak:
+            before = [m for m in before if cue.start - m.end <= 40]
+            after = [m for m in after if m.start - cue.end <= 30]
+        carried = False
+        if not before and not cue.weak and after:
+            earlier = [m for m in history if m.targets and m.end <= cue.start]
+            if earlier:
+                before, carried = [earlier[-1]], True
+        if not before or not after:
+            return
+        left = self._group(tasks, before[-1], leftwards=True) if not carried else before
+        right = self._group(tasks, after[0], leftwards=False)
+        for m in (*left, *right):
+            if m.ambiguous:
+                self.ask_task(m)
+                return
+        preds, succs = (left, right) if cue.pred_first else (right, left)
+        span = self._span(
+            (cue.start, cue.end),
+            *[(m.start, m.end) for m in (*left, *right) if not carried or m in right],
+        )
+        conf *= min(m.confidence for m in (*left, *right)) * (CARRIED if carried else 1.0)
+        for p in (t for m in preds for t in m.targets):
+            for s in (t for m in succs for t in m.targets):
+                if p == s:
+                    continue
+                if cue.kind is Kind.DEP_ADD:
+                    self.emit(AddDependency(task=p, successor=s), span, conf)
+                else:
+                    self.emit(RemoveDependency(task=p, successor=s), span, conf)
+
+    # -------------------------------------------------------------- pairs of tasks
+
+    def _pairs(
+        self,
+        cue: Cue,
+        view: _ClauseView,
+        prev: _ClauseView | None,
+        lo: int,
+        hi: int,
+        conf: float,
+    ) -> None:
+        mentions = [m for m in view.tasks if m.start >= lo and m.end <= hi]
+        if sum(max(1, len(m.targets)) for m in mentions) < 2 and prev is not None and not prev.cues:
+            mentions = [*prev.tasks, *mentions]
+        if not mentions or sum(max(1, len(m.targets)) for m in mentions) < 2:
+            return
+        for m in mentions:
+            if m.ambiguous:
+                self.ask_task(m)
+                return
+        ids = list(dict.fromkeys(t for m in mentions for t in m.targets))
+        if len(ids) < 2:
+            return
+        span = self._span((cue.start, cue.end), *[(m.start, m.end) for m in mentions])
+        conf *= min(m.confidence for m in mentions)
+        for a, b in combinations(ids, 2):
+            if cue.kind is Kind.CONFLICT_ADD:
+                self.emit(AddConflict(tasks=(a, b)), span, conf)
+            elif cue.kind is Kind.CONFLICT_REMOVE:
+                self.emit(RemoveConflict(tasks=(a, b)), span, conf)
+            else:
+                tasks = self.project.tasks
+                if a in tasks[b].after:
+                    self.emit(RemoveDependency(task=a, successor=b), span, conf)
+                elif b in tasks[a].after:
+                    self.emit(RemoveDependency(task=b, successor=a), span, conf)
+
+    # ------------------------------------------------------------------------ robots
+
+    def _robot(
+        self,
+        cue: Cue,
+        view: _ClauseView,
+        lo: int,
+        hi: int,
+        conf: float,
+        seen: set[tuple[str, ...]],
+    ) -> None:
+        before = [r for r in view.robots if r.start >= lo and r.end <= cue.start]
+        after = [r for r in view.robots if r.start >= cue.end and r.end <= hi]
+        inside = [r for r in view.robots if r.start < cue.end and cue.start < r.end]
+        if not (before or after or inside):
+            return
+        mention = before[-1] if before else (after[0] if after else inside[0])
+        key = ("robot", str(mention.start))
+        if key in seen:
+            return
+        if cue.kind is Kind.ROBOT_ADDED and not (cue.strong or mention.addition):
+            return
+        seen.add(key)
+        span = self._span((cue.start, cue.end), (mention.start, mention.end))
+        conf *= mention.confidence
+        if mention.robot is not None:
+            change: Change = (
+                RobotDown(robot=mention.robot)
+                if cue.kind is Kind.ROBOT_DOWN
+                else RobotUp(robot=mention.robot)
+            )
+            self.emit(change, span, conf)
+            return
+        rt = mention.robot_type
+        if rt is None:
+            cands = list(mention.candidates)
+            if cue.kind is not Kind.ROBOT_ADDED and self.project.has_fleet:
+                cands = [c for c in cands if self.project.count(c) > 0] or cands
+            if len(cands) == 1 and mention.candidates and len(mention.candidates) > 1:
+                rt, conf = cands[0], conf * 0.8
+            else:
+                options = ", ".join(self.linker.type_label(c) for c in cands)
+                what = self.quote((mention.start, mention.end))
+                self.ask(f"Which robot type is {what!r}: {options}?", span, cands, "robot")
+                return
+        self._robot_change(cue, mention, rt, span, conf)
+
+    def _robot_change(
+        self, cue: Cue, mention: RobotMention, rt: str, span: tuple[int, int], conf: float
+    ) -> None:
+        label = self.linker.type_label(rt)
+        count = mention.count
+        n: int | None
+        if count is None:
+            n = None if mention.plural else 1
+        elif count.every:
+            n = None
+        else:
+            n = count.n
+        if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
+            n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
+        if cue.kind is Kind.ROBOT_BACK:
+            down = [r for r in self.project.robots_down if self.project.robot_by_id[r].type == rt]
+            if down:
+                for rid in down[: n or len(down)]:
+                    self.emit(RobotUp(robot=rid), span, conf)
+                return
+        if not n:
+            self.ask(f"How many {label} robots?", span, [rt], "amount")
+            return
+        delta = -n if cue.kind is Kind.ROBOT_DOWN else n
+        self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
+
+    # -------------------------------------------------------------------------- check
+
+    def result(self, backend: str) -> Interpretation:
+        changes: list[Extracted] = []
+        questions: list[Clarification] = []
+        running = self.project
+        for item in self.out:
+            if isinstance(item, Clarification):
+                questions.append(item)
+                continue
+            if _no_op(self.project, item.change):
+                continue
+            text = self.original[item.span[0] : item.span[1]]
+            if item.confidence < MIN_CONFIDENCE:
+                questions.append(
+                    Clarification(
+                        question=f"Did you mean: {describe(item.change, self.project)}?",
+                        span=item.span,
+                        text=text,
+                        candidates=[],
+                        about="confirm",
+                    )
+                )
+                continue
+            try:
+                new = apply_one(running, item.change)
+            except InputError as e:
+                said = describe(item.change, running)
+                reason = str(e).split(said, 1)[-1].lstrip(": ")
+                questions.append(
+                    Clarification(
+                        question=f"{said} cannot be applied ({reason}); what is meant?",
+                        span=item.span,
+                        text=text,
+                        candidates=[],
+                        about="invalid",
+                    )
+                )
+                continue
+            running = new
+            changes.append(
+                Extracted(change=item.change, span=item.span, text=text, confidence=item.confidence)
+            )
+        return Interpretation(
+            text=self.original, backend=backend, changes=changes, questions=questions
+        )
+
+
+def _no_op(project: Project, change: Change) -> bool:
+    """A change that states what the plan already assumes ("painting takes 1 hour")."""
+    tasks = project.tasks
+    match change:
+        case AddDependency(task=p, successor=s):
+            return p in tasks[s].after
+        case RemoveDependency(task=p, successor=s):
+            return p not in tasks[s].after
+        case SetDuration(task=t, hours=h):
+            return tasks[t].duration_hours == h and not tasks[t].duration_hours_by_type
+        case ShiftStart(hours=h):
+            return h == 0
+        case SetEarliestStart(task=t, hours=h):
+            return tasks[t].release_hours == h
+        case SetDeadline(task=t, hours=h):
+            return tasks[t].deadline_hours == h
+        case RobotCount(delta=d):
+            return d == 0
+        case AddConflict(tasks=pair):
+            return any(set(pair) == set(c) for c in project.conflicts)
+        case RemoveConflict(tasks=pair):
+            return not any(set(pair) == set(c) for c in project.conflicts)
+        case RobotDown(robot=r):
+            return r in project.robots_down
+        case RobotUp(robot=r):
+            return r not in project.robots_down
+    return False
+
+
+def interpret_rules(text: str, project: Project) -> Interpretation:
+    """Read ``text`` against ``project`` with the deterministic rules."""
+    reader = _Reader(text, project)
+    reader.run()
+    return reader.result("rules")

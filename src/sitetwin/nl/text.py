@@ -1,0 +1,113 @@
+"""Words with character offsets and the normal form that linking compares.
+
+Everything here keeps offsets: ``normalise`` never changes the length of the text, so a span
+found in the normalised text is a span of the original.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+__all__ = ["Token", "canon", "normalise", "stem", "tokenize"]
+
+_SAME_LENGTH = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
+_DASHES = str.maketrans({"\u2013": "-", "\u2014": "-", "\u2010": "-", "\u2011": "-"})
+
+_WORD_RE = re.compile(r"[^\W\d_]+|\d+(?:\.\d+)?")
+
+
+def normalise(text: str) -> str:
+    """Lower case, straight quotes and plain dashes, with exactly the length of ``text``."""
+    out = []
+    for ch in text.translate(_SAME_LENGTH).translate(_DASHES):
+        low = ch.lower()
+        out.append(low if len(low) == 1 else ch)
+    return "".join(out)
+
+
+@dataclass(frozen=True, slots=True)
+class Token:
+    """A word or number of the (normalised) text and where it is."""
+
+    text: str
+    start: int
+    end: int
+
+
+def tokenize(text: str, start: int = 0, end: int | None = None) -> list[Token]:
+    """Letter runs and numbers of ``text[start:end]``; hyphens and apostrophes split words."""
+    stop = len(text) if end is None else end
+    return [Token(m.group(), m.start(), m.end()) for m in _WORD_RE.finditer(text, start, stop)]
+
+
+_SUFFIXES = ("ations", "ation", "ings", "ing", "ions", "ion", "ers", "er", "ed", "s")
+_KEEP_DOUBLE = frozenset("lsz")
+
+
+@lru_cache(maxsize=8192)
+def stem(word: str) -> str:
+    """A crude, deterministic stem: ``installation``/``installing`` -> ``install``.
+
+    Good enough to equate the inflections a site manager uses with the catalogue's words;
+    it only has to be consistent, not linguistically right.
+    """
+    w = word.lower()
+    for _ in range(2):
+        if w.endswith("ies") and len(w) > 4:
+            w = w[:-3] + "y"
+            continue
+        for suffix in _SUFFIXES:
+            if w.endswith(suffix) and len(w) - len(suffix) >= 3 and not w.endswith("ss"):
+                w = w[: -len(suffix)]
+                break
+        else:
+            break
+    if len(w) > 3 and w[-1] == w[-2] and w[-1] not in _KEEP_DOUBLE and w[-1] not in "aeiou":
+        w = w[:-1]
+    if len(w) > 3 and w.endswith("e"):
+        w = w[:-1]
+    return w
+
+
+# Words a site manager uses for the verbs and nouns of construction task names.
+_TASK_SYNONYMS: dict[str, tuple[str, ...]] = {
+    "move": (
+        "deliver",
+        "delivery",
+        "deliveries",
+        "transport",
+        "transportation",
+        "carry",
+        "carrying",
+        "haul",
+        "hauling",
+        "bring",
+        "bringing",
+        "relocate",
+        "relocation",
+        "moving",
+    ),
+    "install": ("installation", "instal", "mount", "mounting"),
+    "wire": ("cabling", "cable", "cables", "wiring"),
+    "window": ("glazing",),
+    "electrical": ("electric", "electrics"),
+    "inspect": ("inspection", "survey"),
+    "paint": ("painting", "painter"),
+}
+
+
+@lru_cache(maxsize=1)
+def _synonym_stems() -> dict[str, str]:
+    table: dict[str, str] = {}
+    for target, words in _TASK_SYNONYMS.items():
+        for w in words:
+            table[stem(w)] = stem(target)
+    return table
+
+
+def canon(word: str) -> str:
+    """Stem, then map domain synonyms to one form (``delivering`` -> ``mov``)."""
+    s = stem(word)
+    return _synonym_stems().get(s, s)

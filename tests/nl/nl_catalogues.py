@@ -1,0 +1,79 @@
+"""Projects for the natural-language tests: the paper's case study and a masonry site."""
+
+from __future__ import annotations
+
+from sitetwin.changes import AddConflict, RobotDown, apply
+from sitetwin.domain import Project, RobotType, Task, copy_groups, paper_case_study, paper_catalogue
+from sitetwin.domain.catalogue import PAPER_CASE_STUDY_COPIES, PAPER_GROUPS
+
+
+def case_study() -> Project:
+    """The paper's case study (T8/T9 copied once: T8.2, T9.2)."""
+    return paper_case_study()
+
+
+def big_fleet() -> Project:
+    """The case study with three robots of every type, so removals stay coverable."""
+    fleet = dict.fromkeys(paper_catalogue().robot_types, 3)
+    return copy_groups(
+        paper_catalogue(), PAPER_GROUPS, PAPER_CASE_STUDY_COPIES, fleet, name="Big fleet"
+    )
+
+
+def with_history() -> Project:
+    """Big fleet with a robot down and a conflict, so "back" and "again" have something to undo."""
+    return apply(
+        big_fleet(),
+        [
+            RobotDown(robot="R3-1"),
+            AddConflict(tasks=("T6", "T12")),
+            AddConflict(tasks=("T7", "T12")),
+        ],
+    )
+
+
+def masonry() -> Project:
+    """Another trade, with its own words: nothing in the reader may assume the paper's."""
+    return Project(
+        name="Masonry block",
+        capabilities={
+            "bricklaying": "Brick laying head",
+            "concrete_printing": "Concrete extrusion nozzle",
+            "panel_lifting": "Drywall panel lifting arm",
+            "cart": "Material cart",
+            "plaster_spray": "Plaster spraying nozzle",
+        },
+        robot_types={
+            "BL": RobotType(
+                name="Brick-laying robot", capabilities=["bricklaying"], aliases=["bricklayer bot"]
+            ),
+            "CP": RobotType(name="Concrete printer", capabilities=["concrete_printing"]),
+            "DL": RobotType(name="Drywall lifter", capabilities=["panel_lifting"]),
+            "MC": RobotType(name="Material cart", capabilities=["cart"]),
+            "PS": RobotType(name="Plastering robot", capabilities=["plaster_spray"]),
+        },
+        tasks={
+            "M1": Task(name="Deliver Bricks", duration_hours=0.5, requires=["cart"]),
+            "M2": Task(name="Pour Concrete Slab", duration_hours=3, requires=["concrete_printing"]),
+            "M3": Task(
+                name="Lay Bricks", duration_hours=4, requires=["bricklaying"], after=["M1", "M2"]
+            ),
+            "M4": Task(
+                name="Install Drywall",
+                duration_hours=2,
+                requires=["panel_lifting"],
+                after=["M3"],
+                aliases=["drywall hanging"],
+            ),
+            "M5": Task(
+                name="Plaster Walls",
+                description="Spray plaster on the new walls",
+                duration_hours=1.5,
+                requires=["plaster_spray"],
+                after=["M4"],
+            ),
+            "M6": Task(name="Deliver Drywall Panels", duration_hours=0.5, requires=["cart"]),
+        },
+        conflicts=[("M2", "M6")],
+        fleet={"BL": 2, "CP": 2, "DL": 2, "MC": 2, "PS": 2},
+    )
