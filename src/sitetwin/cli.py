@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.table import Table
 
 from sitetwin import __version__
+from sitetwin.bench.cli import bench_app
 from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
@@ -37,6 +38,7 @@ app = typer.Typer(
 )
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
+app.add_typer(bench_app, name="bench")
 
 ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]

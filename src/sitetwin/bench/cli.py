@@ -1,0 +1,152 @@
+"""``sitetwin bench ...``: run a bench, write its reports, exit non-zero if anything failed.
+
+Exit codes as in the main CLI: 0 every instance passed, 1 a failure (a plan breaking a
+rule, a solver error, solvers disagreeing), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, NoReturn
+
+import typer
+from pydantic import ValidationError
+from rich.console import Console
+from rich.table import Table
+
+from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
+from sitetwin.bench.machine import machine_info
+from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
+from sitetwin.bench.report import ReportInfo, write_reports
+from sitetwin.bench.solvers import SOLVERS
+from sitetwin.bench.stats import summarize
+from sitetwin.solver import SolveOptions
+
+__all__ = ["bench_app"]
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+SHOWN_FAILURES = 5
+
+bench_app = typer.Typer(
+    help="Benchmarks: run scenario families, check every plan, write JSON/Markdown/SVG reports.",
+    no_args_is_help=True,
+)
+out = Console(highlight=False)
+err = Console(stderr=True, highlight=False)
+
+
+class Family(StrEnum):
+    original = "original"
+    window = "window"
+    conflict = "conflict"
+    replan = "replan"
+    all = "all"
+
+
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
+    err.print(f"error: {message}", markup=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def _solver(name: str, option: str) -> Solver:
+    if name not in SOLVERS:
+        _fail(f"{option}: unknown solver {name!r} (choose from {', '.join(SOLVERS)})")
+    return Solver(name, SOLVERS[name])
+
+
+def _print_summary(outcome: Outcome) -> None:
+    table = Table(title="seconds per solve", title_justify="left")
+    for col in ("family", "solver", "tasks", "proven", "vars", "cons"):
+        table.add_column(col)
+    for col in ("mean", "median", "p95", "max"):
+        table.add_column(col, justify="right")
+    for fam in summarize(outcome.records):
+        for s in (fam.main, fam.other):
+            if s is None:
+                continue
+            t = s.time
+            table.add_row(
+                fam.family,
+                s.solver,
+                f"{fam.tasks[0]}-{fam.tasks[1]}",
+                f"{s.optimal}/{s.n}",
+                str(s.max_variables),
+                str(s.max_constraints),
+                *(f"{x:.3f}" for x in (t.mean, t.median, t.p95, t.max)),
+            )
+    out.print(table)
+
+
+def _finish(outcome: Outcome, out_dir: Path, info: ReportInfo, as_json: bool) -> None:
+    written = write_reports(out_dir, outcome, info)
+    if as_json:
+        summary = [s.model_dump(mode="json") for s in summarize(outcome.records)]
+        failed = [r.name for r in outcome.failures]
+        out.print_json(json.dumps({"ok": outcome.ok, "failed": failed, "summary": summary}))
+    else:
+        _print_summary(outcome)
+        out.print("wrote " + ", ".join(str(p) for p in written), markup=False, soft_wrap=True)
+    for r in outcome.failures[:SHOWN_FAILURES]:
+        err.print(f"failed: {r.name}: {'; '.join(r.failures)}", markup=False, soft_wrap=True)
+    if len(outcome.failures) > SHOWN_FAILURES:
+        err.print(f"... {len(outcome.failures) - SHOWN_FAILURES} more failures in report.md")
+    if not outcome.ok:
+        raise typer.Exit(EXIT_FAILED)
+
+
+@bench_app.command("paper")
+def paper_cmd(
+    out_dir: Annotated[Path, typer.Option("--out", help="Folder for the reports.")],
+    family: Annotated[Family, typer.Option(help="Scenario family, or all four.")] = Family.all,
+    n: Annotated[int, typer.Option("--n", min=1, help="Instances per family.")] = 1000,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the scenario generator.")] = 0,
+    jobs: Annotated[int, typer.Option(min=1, help="Worker processes.")] = 1,
+    workers: Annotated[int, typer.Option(min=1, help="CP-SAT workers per solve.")] = 2,
+    time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 20.0,
+    solver: Annotated[str, typer.Option(help="The solver measured.")] = "pooled",
+    compare: Annotated[
+        str | None, typer.Option(help="Also solve every instance with this solver (bigm).")
+    ] = None,
+    save_plans: Annotated[
+        bool, typer.Option("--save-plans", help="Keep every plan under OUT/plans/.")
+    ] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """The paper's scenario families (original, window, conflict, replan), seeded."""
+    main = _solver(solver, "--solver")
+    other = _solver(compare, "--compare") if compare is not None else None
+    if other is not None and other.name == main.name:
+        _fail("--compare: choose a solver other than --solver")
+    try:
+        options = SolveOptions(time_limit_s=time_limit, workers=workers)
+    except ValidationError as e:
+        _fail(f"--time-limit: {e.errors()[0]['msg']}")
+    families = FAMILIES if family is Family.all else (family.value,)
+    cases = paper_cases(families, n, seed)
+    config = RunConfig(options=options, main=main, other=other, jobs=jobs, keep_plans=save_plans)
+    argv = ["sitetwin", "bench", "paper", "--family", family.value, "--n", str(n)]
+    argv += ["--seed", str(seed), "--jobs", str(jobs), "--workers", str(workers)]
+    argv += ["--time-limit", f"{time_limit:g}", "--out", str(out_dir)]
+    argv += ["--solver", solver] if solver != "pooled" else []
+    argv += ["--compare", compare] if compare else []
+    info = ReportInfo(
+        title="The paper's scenario families",
+        command=shlex.join(argv),
+        machine=machine_info(),
+        settings={
+            "families": ", ".join(families),
+            "n": n,
+            "seed": seed,
+            "solver": main.name,
+            "compare": other.name if other else "none",
+            "CP-SAT workers per solve": workers,
+            "time limit (s)": time_limit,
+            "jobs": jobs,
+        },
+        references=PAPER_RESULTS,
+    )
+    outcome = run_cases(cases, config, console=err, description=f"paper {family.value}")
+    _finish(outcome, out_dir, info, as_json)
