@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from sitetwin.changes import AddConflict, RobotDown, apply
+from sitetwin.changes import AddConflict, RobotDown, SetDeadline, apply
 from sitetwin.domain import Project, RobotType, Task, copy_groups, paper_case_study, paper_catalogue
 from sitetwin.domain.catalogue import PAPER_CASE_STUDY_COPIES, PAPER_GROUPS
 
@@ -77,3 +77,8 @@ def masonry() -> Project:
         conflicts=[("M2", "M6")],
         fleet={"BL": 2, "CP": 2, "DL": 2, "MC": 2, "PS": 2},
     )
+
+
+def with_deadline() -> Project:
+    """Big fleet where painting must finish by hour 8."""
+    return apply(big_fleet(), [SetDeadline(task="T13", hours=8)])

@@ -44,7 +44,8 @@ _NOT_TYPOS = _set(
     "lower power frame fame farming drifting dwelling morning moving brisk thing things "
     "into onto install both boat bath soon room roof rope role robe note vote told "
     "sold cold hold held wall walk talk tall tell sell mind wind kind bind find "
-    "fine line mine nine dine wine ware were where there here here hire fire wire"
+    "fine line mine nine dine wine ware were where there here hire fire wire electrician "
+    "electricians plumber plumbers carpenter carpenters operator operators"
 )
 _AUXILIARIES = re.compile(
     r"\s+(?:(?:must|will|shall|should|can|could|would|has|have|had|is|are|was|were|be|been"
@@ -328,19 +329,23 @@ class Linker:
         rtype = self.project.robot_types.get(rt)
         return f"{rt} ({rtype.name})" if rtype and rtype.name else rt
 
-    def _word(self, token: Token) -> _Word | None:
-        """What catalogue words a token stands for: exactly, as a compound, or as a typo."""
-        w = token.text
-        if w in _GAP_WORDS or w.isdigit():
-            return None
+    def _known(self, w: str) -> tuple[str, ...]:
+        """Catalogue words ``w`` is, or is made of ("bricklaying" = "brick" + "laying")."""
         c = canon(w)
         known = (c,) if c in self._vocab else ()
         if c not in self._task_vocab:
             for i in range(3, len(w) - 2):
                 a, b = canon(w[:i]), canon(w[i:])
                 if a in self._vocab and b in self._vocab:
-                    return _Word(token, (*known, a, b), 1.0)
-        if known:
+                    return (*known, a, b)
+        return known
+
+    def _word(self, token: Token) -> _Word | None:
+        """What catalogue words a token stands for: exactly, as a compound, or as a typo."""
+        w = token.text
+        if w in _GAP_WORDS or w.isdigit():
+            return None
+        if known := self._known(w):
             return _Word(token, known, 1.0)
         if len(w) < 4 or w in _NOT_TYPOS:
             return None
@@ -349,7 +354,8 @@ class Linker:
         )
         if hit is None or hit[0][0] != w[0]:
             return None
-        return _Word(token, (self._surfaces[hit[0]],), round(hit[1] / 100, 3))
+        known = self._known(hit[0]) or (self._surfaces[hit[0]],)
+        return _Word(token, known, round(hit[1] / 100, 3))
 
     def _words_in(
         self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]
@@ -579,9 +585,12 @@ class Linker:
                     e = self._swallow_noun(text, m.end(), end)
                     taken.append((m.start(), e))
                     found.append(self._typed(text, start, m.start(), e, rt, 1.0, m.group()))
+        # Full names first ("heavy manipulator"), then robot nouns with the capabilities said
+        # around them ("a robot with a spray gun"), then names said without "robot" ("sprayer").
+        found.extend(self._named(text, start, end, self._words_in(text, start, end, taken), taken))
+        found.extend(self._described(text, start, self._words_in(text, start, end, taken), taken))
         words = self._words_in(text, start, end, taken)
-        found.extend(self._named(text, start, end, words, taken))
-        found.extend(self._described(text, start, words, taken))
+        found.extend(self._named(text, start, end, words, taken, headless=True))
         found.sort(key=lambda m: m.start)
         return found
 
@@ -623,6 +632,7 @@ class Linker:
         end: int,
         words: list[tuple[Token, _Word | None]],
         taken: list[tuple[int, int]],
+        headless: bool = False,
     ) -> list[RobotMention]:
         """Robot type names and aliases; the longest name wins, equal names stay open."""
         out: list[RobotMention] = []
@@ -631,6 +641,8 @@ class Linker:
             hits: dict[str, float] = {}
             longest = 0
             for variant, rt in self._type_names:
+                if (variant[-1] in self._heads) == headless:
+                    continue
                 n = len(variant)
                 seq = [w for _, w in words[i : i + n]]
                 if n < longest or len(seq) < n:

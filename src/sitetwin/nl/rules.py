@@ -57,6 +57,7 @@ _HYPOTHETICAL = re.compile(
 _INTERROGATIVE = re.compile(
     r"^(?:can|could|will|would|shall|should|is|are|was|were|do|does|did|has|have|had|what|when"
     r"|where|why|how|which|who|whose|isn't|aren't|doesn't|don't|won't)\b"
+    r"(?!(?<=^do)\s+(?:the|a|an|all|both|this|that)\b)"  # "Do the framing first" is an order
 )
 _POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please)\b")
 _DIRECTIVE = re.compile(
