@@ -57,7 +57,7 @@ def test_solve_prints_table_gantt_and_svg(tmp_path: Path) -> None:
 
 def test_replan_with_paper_changes(plan_file: Path, tmp_path: Path) -> None:
     changes = tmp_path / "late.json"
-    changes.write_text(json.dumps({"changes": [{"constraint_type": 3, "parameters": ["T4", 0.5]}]}))
+    changes.write_text(json.dumps({"changes": [{"constraint_type": 3, "parameters": ["T11", 5]}]}))
     proc = run(
         "replan", CASE_STUDY, "--plan", plan_file, "--at", "0.2", "--changes", changes,
         "--json", "--workers", "1",
@@ -65,9 +65,9 @@ def test_replan_with_paper_changes(plan_file: Path, tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["status"] == "optimal"
-    t4 = next(t for t in out["tasks"] if t["id"] == "T4")
-    assert t4["start_hours"] >= 0.5
-    assert "T4" in out["changed"]
+    t11 = next(t for t in out["tasks"] if t["id"] == "T11")
+    assert t11["start_hours"] >= 5
+    assert "T11" in out["changed"]
     old = {t["id"]: t for t in json.loads(plan_file.read_text())["tasks"]}
     for task in out["tasks"]:
         if old[task["id"]]["start_hours"] <= 0.2:

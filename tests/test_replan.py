@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from sitetwin.changes import RobotDown, SetEarliestStart, apply
+from sitetwin.changes import RobotDown, SetDeadline, SetEarliestStart, apply
 from sitetwin.domain import Assignment, Plan, Project, paper_case_study
 from sitetwin.plan.check import assert_valid, check
 from sitetwin.plan.frozen import frozen_tasks
@@ -15,8 +15,26 @@ DETERMINISTIC = SolveOptions(workers=1, seed=1)
 
 @pytest.fixture(scope="module")
 def original() -> Plan:
-    result = solve(paper_case_study(), DETERMINISTIC)
+    """An optimal case-study plan that, as in the paper's figure, delivers T4 at 0.25 h, then T5.
+
+    The case study has many optimal plans; pinning T4 picks the paper's one, and the
+    assertion proves the pin costs nothing.
+    """
+    site = paper_case_study()
+    best = solve(site, DETERMINISTIC)
+    pinned = apply(
+        site,
+        [
+            SetEarliestStart(task="T4", hours=0.25),
+            SetDeadline(task="T4", hours=0.5),
+            SetEarliestStart(task="T5", hours=0.5),
+            SetDeadline(task="T5", hours=0.75),
+        ],
+    )
+    result = solve(pinned, DETERMINISTIC)
     assert result.status is Status.OPTIMAL and result.plan is not None
+    assert result.objective == pytest.approx(best.objective)
+    assert_valid(site, result.plan)
     return result.plan
 
 
@@ -93,9 +111,12 @@ def test_paper_example_late_duct_materials(original: Plan) -> None:
         penalised_cost(project, new, original, at)
         <= penalised_cost(project, repair, original, at) + 1e-6
     )
-    assert changed(original, new) == {"T4", "T5"}
-    assert new.by_id["T5"].robots == new.by_id["T4"].robots == original.by_id["T4"].robots
-    assert new.by_id["T5"].end_hours <= new.by_id["T4"].start_hours
+    moved = changed(original, new)
+    assert "T4" in moved and len(moved) == 2, moved
+    (other,) = moved - {"T4"}
+    assert new.by_id[other].robots == new.by_id["T4"].robots == original.by_id["T4"].robots
+    assert new.by_id[other].start_hours == original.by_id["T4"].start_hours, "a plain swap"
+    assert other == "T5", "the paper's outcome: the R1 robot does T5, then T4"
     assert result.objective == pytest.approx(penalised_cost(project, new, original, at))
 
 

@@ -12,6 +12,7 @@ from itertools import pairwise
 
 from ortools.sat.python import cp_model
 
+from sitetwin.solver.bounds import conflict_cliques, end_sum_bounds
 from sitetwin.solver.instance import Instance, Mode, TaskData
 from sitetwin.solver.symmetry import identical_copies
 
@@ -58,6 +59,7 @@ class PooledModel:
             self._add_robot_choice()
         elif not soft:
             self._break_copy_symmetry()
+            self._add_end_sum_bounds()
 
     # -- variables -------------------------------------------------------------------------
 
@@ -192,6 +194,11 @@ class PooledModel:
             if len(intervals) > 1:
                 m.add_no_overlap(intervals)
 
+    def _add_end_sum_bounds(self) -> None:
+        """Redundant machine-relaxation bounds on sums of ends (see ``solver.bounds``)."""
+        for b in end_sum_bounds(self.inst):
+            self.model.add(cp_model.LinearExpr.sum([self.vars[t].end for t in b.tasks]) >= b.value)
+
     def _break_copy_symmetry(self) -> None:
         """Identical copies of a task group are interchangeable: order them by one task."""
         for chain in identical_copies(self.inst):
@@ -228,22 +235,3 @@ class PooledModel:
 
     def task(self, tid: str) -> TaskData:
         return self.inst.tasks[tid]
-
-
-def conflict_cliques(pairs: list[tuple[str, str]]) -> list[list[str]]:
-    """Cover the conflict edges with cliques (greedy), so each becomes one NoOverlap."""
-    adj: dict[str, set[str]] = {}
-    for a, b in pairs:
-        adj.setdefault(a, set()).add(b)
-        adj.setdefault(b, set()).add(a)
-    uncovered = {frozenset(p) for p in pairs}
-    cliques: list[list[str]] = []
-    while uncovered:
-        a, b = sorted(min(uncovered, key=sorted))
-        clique = [a, b]
-        for c in sorted(adj[a] & adj[b], key=lambda n: -len(adj[n])):
-            if all(c in adj[x] for x in clique):
-                clique.append(c)
-        cliques.append(clique)
-        uncovered -= {frozenset((x, y)) for x in clique for y in clique if x != y}
-    return cliques

@@ -91,6 +91,12 @@ class _Solve:
         s.parameters.num_workers = self.opt.workers
         s.parameters.random_seed = self.opt.seed
         s.parameters.log_search_progress = self.opt.log
+        if self.opt.workers == 2:
+            # Measured on the paper families: the optimum is usually found at once (hint,
+            # first solution); what takes time is the proof. Two complete tree searches
+            # prove 5-10x faster than CP-SAT's 2-worker default of one search plus LNS.
+            s.parameters.subsolvers.extend(["default_lp", "pseudo_costs"])
+            s.parameters.num_full_subsolvers = 2
         return s
 
     def run(self) -> Result:
