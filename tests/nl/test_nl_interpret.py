@@ -6,9 +6,12 @@ that project as a whole.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from nl_catalogues import big_fleet, case_study, masonry, with_deadline, with_history
 
 from sitetwin.changes import (
@@ -294,6 +297,80 @@ CASES: list[tuple[str, str, list[Change]]] = [
     ("installing drywall can start 1 hour earlier", "masonry", [shift("M4", -1)]),
     ("we lost one material cart", "masonry", [count("MC", -1)]),
     ("the drywall panels will be delivered 30 minutes late", "masonry", [shift("M6", 0.5)]),
+    ("The slab pour will need 4 hours because of the rain.", "masonry", [dur("M2", 4)]),
+    ("Brick laying is 30 minutes behind.", "masonry", [shift("M3", 0.5)]),
+    (
+        "The plastering has to wait until the drywall panels are delivered.",
+        "masonry",
+        [dep("M6", "M5")],
+    ),
+    ("One concrete printer is out for maintenance.", "masonry", [count("CP", -1)]),
+    ("We just got a third brick-laying robot.", "masonry", [count("BL", 1)]),
+    (
+        "Plastering and brick laying should not be scheduled together.",
+        "masonry",
+        [conflict("M5", "M3")],
+    ),
+    ("Pouring concrete should finish by hour 5.", "masonry", [SetDeadline(task="M2", hours=5)]),
+    ("The drywall lifter DL-1 broke down.", "masonry", [RobotDown(robot="DL-1")]),
+    ("Installing drywall takes 20% less time with the new lifter.", "masonry", [dur("M4", 1.6)]),
+    ("Drywall installation: 2.5 h instead of 2 h.", "masonry", [dur("M4", 2.5)]),
+    ("Lay bricks after delivering the drywall panels.", "masonry", [dep("M6", "M3")]),
+    ("Brick delivery and panel delivery share one cart.", "masonry", [conflict("M1", "M6")]),
+    # --- longer, looser wording
+    (
+        "The painting crew says wall painting will run 2 hours instead of one.",
+        "case",
+        [dur("T13", 2)],
+    ),
+    (
+        "Heads up: the HVAC duct won't be installed for another 90 minutes.",
+        "case",
+        [shift("T11", 1.5)],
+    ),
+    (
+        "We need to finish the site inspection by hour 3.",
+        "case",
+        [SetDeadline(task="T14", hours=3)],
+    ),
+    ("Drilling now depends on moving the electrical conduit.", "case", [dep("T1", "T6")]),
+    ("The cargo robot R1-1 has a flat battery.", "case", [RobotDown(robot="R1-1")]),
+    ("Another two spray robots have joined the site.", "case", [count("R6", 2)]),
+    ("Because of a software update, both inspection robots are offline.", "big", [count("R7", -2)]),
+    ("Move the inspection forward by 30 minutes.", "case", [shift("T14", -0.5)]),
+    ("The duct framing crew has been held up for 45 minutes.", "case", [shift("T10", 0.75)]),
+    (
+        "Window installation and window frame installation must not overlap.",
+        "case",
+        [conflict("T9", "T8")],
+    ),
+    ("Wiring may start before the conduit installation is complete.", "case", [undep("T7", "T12")]),
+    (
+        "It is fine for drilling and wiring to happen at the same time now.",
+        "history",
+        [RemoveConflict(tasks=("T6", "T12"))],
+    ),
+    (
+        "The electrical conduit installation is expected to last 75 minutes.",
+        "case",
+        [dur("T7", 1.25)],
+    ),
+    ("Painting the walls is going to take roughly three hours.", "case", [dur("T13", 3)]),
+    ("Our precise manipulator is being serviced.", "big", [count("R5", -1)]),
+    ("The drilling could take up to 2 hours.", "case", [dur("T6", 2)]),
+    (
+        "Inspection should be done within the first 2 hours.",
+        "case",
+        [SetDeadline(task="T14", hours=2)],
+    ),
+    (
+        "Due to a crane failure, the window frame delivery is delayed by 50 minutes.",
+        "case",
+        [shift("T2", 50 / 60)],
+    ),
+    ("We lost both cargo robots to another site.", "big", [count("R1", -2)]),
+    ("wall paintng will take 2h", "case", [dur("T13", 2)]),
+    ("Installing the HVAC ducting takes 3 hours.", "case", [dur("T11", 3)]),
 ]
 
 
@@ -324,6 +401,12 @@ NO_CHANGE: list[tuple[str, str]] = [
     ("the concrete printer will be here in 2 hours", "masonry"),
     ("What if the slab takes 4 hours?", "masonry"),
     ("Drilling machine is not functioning, so the wall will be drilled manually.", "case"),
+    ("DL-1 is working again.", "masonry"),
+    ("R6-1 is back in service.", "history"),
+    ("The slab pour and the brick delivery can now run in parallel.", "masonry"),
+    ("Hey, just checking in - how is the painting going?", "case"),
+    ("Electrical conduit installation has to wait for the wall drilling, as planned.", "case"),
+    ("Moving the window frame takes a quarter of an hour.", "case"),
 ]
 
 
@@ -376,3 +459,26 @@ def test_removing_more_robots_than_there_are_asks() -> None:
     result, _ = read(text, "case")
     assert result.change_list == [count("R2", -1)]
     assert [q.about for q in result.questions] == ["invalid"]
+
+
+WORDS = tuple(
+    re.findall(
+        r"\S+",
+        "painting drilling wiring window frame installation duct the a an is are takes "
+        "take hours minutes 2 1.5 half an hour late early delayed by must before after "
+        "wait for and, ; . ? robot robots cargo spray R1-2 T8.2 both all second down "
+        "back arrived more two one of cannot run together at the same time deadline hour "
+        "4 pm not no longer depends on ",
+    )
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.sampled_from(WORDS), max_size=30),
+    st.sampled_from(sorted(PROJECTS)),
+)
+def test_any_text_reads_and_applies(words: list[str], project: str) -> None:
+    result, _ = read(" ".join(words), project)
+    for q in result.questions:
+        assert result.text[q.span[0] : q.span[1]] == q.text

@@ -250,8 +250,7 @@ _SPECS: tuple[_Spec, ...] = (
     _Spec(
         S,
         _p(
-            rf"\b(?:{_CANT}|unable\s+to|isn't\s+able\s+to)\s+(?:be\s+)?(?:start|started|begin"
-            r"|begun|proceed|go\s+ahead|continue|work|happen)\s+(?:for|in)\s+"
+            rf"\b(?:{_CANT}|unable\s+to|isn't\s+able\s+to)\s+(?:be\s+)?(?:[a-z]+\s+)?(?:for|in)\s+"
             r"(?:the\s+(?:next|first)\s+)?§H(?P<v>§D)"
         ),
     ),
@@ -322,7 +321,8 @@ _SPECS: tuple[_Spec, ...] = (
         DL,
         _p(
             rf"\b{_MODAL}\s+(?:be\s+)?(?:(?!delayed|postponed|pushed|late|moved|brought|held|set"
-            r"|started|start|begin|wait)[a-z]+\s+){0,2}?(?:by|within|before|no\s+later\s+than"
+            r"|started|start|begin|wait|take|last)[a-z0-9.'-]+\s+){0,6}?(?:by|within|before"
+            r"|no\s+later\s+than"
             r"|in\s+under|inside)\s+§H(?P<v>§TD)"
         ),
     ),
@@ -378,8 +378,8 @@ _SPECS: tuple[_Spec, ...] = (
     _Spec(
         DEP,
         _p(
-            rf"\b{_CANT}\s+(?:be\s+)?(?:start|started|begin|begun|happen|go\s+ahead|run|done"
-            r"|proceed|take\s+place)\s+(?:until|before|till|unless)\b"
+            rf"\b{_CANT}\s+(?:be\s+)?(?:(?!take|last|need)[a-z]+\s+){{1,2}}?"
+            r"(?:until|before|till|unless)\b"
         ),
     ),
     _Spec(DEP, _p(r"\bonly\s+(?:after|once|when)\b")),
@@ -467,9 +467,7 @@ _SPECS: tuple[_Spec, ...] = (
         CON,
         _p(
             r"\b(?:share|shares|sharing|need|needs|use|uses|require|requires|rely\s+on|relies\s+on)"
-            r"\s+(?:the\s+)?(?:same|one|a\s+single|only\s+one)\s+(?:[a-z]+\s+)?(?:worker|crew|team"
-            r"|space|area|room|specialist|operator|electrician|person|supervisor|scaffold"
-            r"|scaffolding|access|lift|power\s+supply|workspace|zone)\b"
+            r"\s+(?:the\s+)?(?:same|one|a\s+single|only\s+one)\s+[a-z]+\b"
         ),
     ),
     _Spec(
@@ -485,6 +483,13 @@ _SPECS: tuple[_Spec, ...] = (
         _p(
             r"\b(?:can|may|could|(?:are|is)\s+(?:allowed|free|able)\s+to)\s+(?:now\s+|again\s+"
             rf"|also\s+)?(?:be\s+)?(?:{_RUN}\s+)?{_TOGETHER}(?:\s+again)?\b"
+        ),
+    ),
+    _Spec(
+        Kind.CONFLICT_REMOVE,
+        _p(
+            r"\b(?:fine|ok|okay|alright|all\s+right|safe|possible)\s+(?:now\s+)?(?:for|that)\b"
+            rf"[^;]{{0,60}}?\b(?:to\s+)?(?:be\s+)?(?:{_RUN}\s+)?{_TOGETHER}\b"
         ),
     ),
     _Spec(
@@ -514,7 +519,9 @@ _SPECS: tuple[_Spec, ...] = (
             r"|faulty|defective|stuck|failed|fails|died|dead|lost|missing"
             r"|r[au]n\s+out\s+of\s+(?:power|battery|charge|juice)|not\s+charged|uncharged"
             r"|(?:battery|batteries)\s+(?:is\s+|are\s+|went\s+|ran\s+)?(?:dead|flat|empty|drained)"
-            r"|under\s+(?:maintenance|repair)|in\s+for\s+(?:repairs?|maintenance|service|servicing)"
+            r"|(?:flat|dead|empty|drained)\s+batter(?:y|ies)"
+            r"|under\s+(?:maintenance|repair)"
+            r"|(?:in|out)\s+for\s+(?:repairs?|maintenance|service|servicing)"
             r"|being\s+(?:repaired|serviced|fixed|maintained)"
             r"|not\s+(?:working|functioning|operational|running|responding)"
             r"|stopped\s+(?:working|responding)|(?:isn't|aren't)\s+(?:working|functioning|responding)"
@@ -537,7 +544,7 @@ _SPECS: tuple[_Spec, ...] = (
         Kind.ROBOT_ADDED,
         _p(
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
-            r"|deployed)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
+            r"|deployed|got|get|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
         ),
     ),

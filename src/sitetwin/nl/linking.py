@@ -65,8 +65,10 @@ _PHRASE_END = _set(
     "arrived arrive arriving joined came come comes"
 )
 _COUNT_BEFORE = re.compile(
+    r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
     rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
-    r"(?:(?P<add>more|additional|extra|new|spare|further|replacement)\s+)?$"
+    r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
+    r"|fifth)\s+)?$"
 )
 _COPY_BEFORE = re.compile(
     r"(?:\b(?P<q>both|all|each|every)\s+(?:of\s+)?(?:the\s+)?(?:" + NUMBER + r"\s+)?"
@@ -250,6 +252,13 @@ class Linker:
         self._task_vocab = frozenset(
             c for g in self._groups.values() for v in (*g.primary, *g.secondary) for c in v
         )
+        self.task_verbs = frozenset(
+            _words(n)[0]
+            for t in self.project.tasks.values()
+            for n in (t.name, *t.aliases)
+            if n and _words(n)
+        )
+        """First words of task names ("lay", "install"): a clause starting so is an order."""
         self._task_ids = [
             (tid, _id_pattern(tid)) for tid in self.project.tasks if _looks_like_id(tid)
         ]
@@ -614,8 +623,10 @@ class Linker:
         if not m:
             return None, False, s
         count = parse_count(m.group("count")) if m.group("count") else None
-        addition = bool(m.group("add")) or bool(count and count.another)
-        said = m.group("count") or m.group("add")
+        addition = bool(m.group("add") or m.group("more")) or bool(count and count.another)
+        if count is None and m.group("more"):
+            count = Count(1, another=True)
+        said = m.group("more") or m.group("count") or m.group("add")
         return count, addition, clause_start + m.start() if said else s
 
     def _typed(

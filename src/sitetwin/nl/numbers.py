@@ -138,6 +138,7 @@ _TIMEPOINT_NAMED = (
     rf"hour\s+(?P<n>{NUMBER})"
     rf"|(?:the\s+)?(?P<o>{_ORDINAL})\s+hour"
     rf"|(?P<d>{DURATION})\s+(?:from|after|into)\s+(?:the\s+)?{_START}"
+    rf"|the\s+first\s+(?P<d2>{DURATION})"
     rf"|t\s*=\s*(?P<t>{_DIGITS})\s*(?:h|hours?)?"
     r")(?![\w])"
 )
@@ -294,8 +295,8 @@ def parse_timepoint(text: str) -> float | None:
         if g["o"]:
             o = parse_ordinal(g["o"])
             return None if o is None else float(o)
-        if g["d"]:
-            d = parse_duration(g["d"])
+        if g["d"] or g["d2"]:
+            d = parse_duration(g["d"] or g["d2"])
             return None if d is None else d.hours
         return float(g["t"])
     d = parse_duration(s)

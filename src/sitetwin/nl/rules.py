@@ -224,7 +224,11 @@ class _Reader:
         return bool(_NEGATION.search(" ".join(words)))
 
     def _directive(self, clause: Clause) -> bool:
-        return bool(_DIRECTIVE.search(clause.text) or _IMPERATIVE.match(clause.text))
+        """Says what should happen, not what happened: "must", "requested", "Lay bricks ..."."""
+        if _DIRECTIVE.search(clause.text) or _IMPERATIVE.match(clause.text):
+            return True
+        first = clause.text.split(maxsplit=1)[0] if clause.text.split() else ""
+        return first in self.linker.task_verbs
 
     def _hedged(self, clause: Clause, cue: Cue) -> bool:
         outside = self.text[clause.start : cue.start] + " " + self.text[cue.end : clause.end]

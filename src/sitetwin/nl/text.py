@@ -46,6 +46,22 @@ _SUFFIXES = ("ations", "ation", "ings", "ing", "ions", "ion", "ers", "er", "ed",
 _KEEP_DOUBLE = frozenset("lsz")
 
 
+_IRREGULAR = {
+    "laid": "lay",
+    "built": "build",
+    "hung": "hang",
+    "dug": "dig",
+    "brought": "bring",
+    "made": "make",
+    "put": "put",
+    "set": "set",
+    "cut": "cut",
+    "held": "hold",
+    "sprung": "spring",
+    "poured": "pour",
+}
+
+
 @lru_cache(maxsize=8192)
 def stem(word: str) -> str:
     """A crude, deterministic stem: ``installation``/``installing`` -> ``install``.
@@ -54,6 +70,7 @@ def stem(word: str) -> str:
     it only has to be consistent, not linguistically right.
     """
     w = word.lower()
+    w = _IRREGULAR.get(w, w)
     for _ in range(2):
         if w.endswith("ies") and len(w) > 4:
             w = w[:-3] + "y"
