@@ -50,7 +50,6 @@ class Kind(StrEnum):
 
 
 VAGUE = frozenset({Kind.DURATION_VAGUE, Kind.SHIFT_VAGUE, Kind.CLOCK})
-DURATIONS = frozenset({Kind.DURATION, Kind.DURATION_DELTA, Kind.DURATION_FACTOR})
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,7 +60,6 @@ class Cue:
     start: int
     end: int
     value: float | None = None
-    value_span: tuple[int, int] | None = None
     pred_first: bool = False
     """Dependency cues: the task before the cue is the predecessor ("Y before X")."""
     weak: bool = False
@@ -617,13 +615,11 @@ def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
             kind, value, cue_end = _value(spec, m, text)
             if "v" in spec.pattern.groupindex and value is None and kind is not Kind.CLOCK:
                 continue
-            vs = (m.start("v"), m.end("v")) if "v" in spec.pattern.groupindex else None
             cue = Cue(
                 kind,
                 m.start(),
                 min(cue_end, stop),
                 value,
-                vs,
                 spec.pred_first,
                 spec.weak,
                 spec.strong,

@@ -17,53 +17,29 @@ from functools import partial
 from rapidfuzz import fuzz, process
 
 from sitetwin.domain.models import Project
+from sitetwin.nl.lexicon import (
+    CAPABILITY_GENERIC,
+    CAPABILITY_SYNONYMS,
+    DETERMINERS,
+    GAP_WORDS,
+    GENERIC,
+    NOT_TYPOS,
+    PHRASE_END,
+    PREPOSITIONS,
+    STOP,
+)
 from sitetwin.nl.numbers import COUNT, NUMBER, Count, parse_count, parse_ordinal
 from sitetwin.nl.text import Token, canon, tokenize
 
 __all__ = ["Linker", "RobotMention", "TaskMention"]
 
-
-def _set(words: str) -> frozenset[str]:
-    return frozenset(words.split())
-
-
-# Words that join the parts of one name ("installation of the window frame").
-_GAP_WORDS = frozenset({"the", "a", "an", "of", "s", "this", "that", "our", "its", "their"})
-# Words that never identify a task on their own ("the task", "the construction site").
-_GENERIC = frozenset(
-    canon(w)
-    for w in _set(
-        "task job work works activity step phase operation process thing stuff part "
-        "construction site project area room building floor level crew team"
-    )
-)
-# English words that look like catalogue words to a fuzzy matcher but are not typos of them.
-_NOT_TYPOS = _set(
-    "conduct conducted conducting point points pointing pointed instead widow widows "
-    "maternal hiring firing wiping will well wait water winter mowing hour hours tower "
-    "lower power frame fame farming drifting dwelling morning moving brisk thing things "
-    "into onto install both boat bath soon room roof rope role robe note vote told "
-    "sold cold hold held wall walk talk tall tell sell mind wind kind bind find "
-    "fine line mine nine dine wine ware were where there here hire fire wire electrician "
-    "electricians plumber plumbers carpenter carpenters operator operators"
-)
 _AUXILIARIES = re.compile(
     r"\s+(?:(?:must|will|shall|should|can|could|would|has|have|had|is|are|was|were|be|been"
     r"|being|to|get|got|gets|need|needs|now|still|also|all|both)\s+)+"
 )
-_PREPOSITIONS = _set(
-    "for of to with from by about on at in into than because due owing like during near"
-)
-_DETERMINERS = _set("the a an our its their this that these those my your")
 _FUZZY_CUTOFF = 82.0
 
 _ROBOT_WORDS = ("robot", "bot")
-# A noun phrase about a robot ends where its verb starts.
-_PHRASE_END = _set(
-    "is are was were has have had will would can could must should may might went got "
-    "broke stopped ran failed died so because but while who which that needs need "
-    "arrived arrive arriving joined came come comes"
-)
 _COUNT_BEFORE = re.compile(
     r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
     rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
@@ -76,52 +52,14 @@ _COPY_BEFORE = re.compile(
     r"(?:one\s+of\s+the\s+)?)$"
 )
 
-# Capability vocabulary: if a capability's own words meet the trigger words, a site manager
-# may call it by any of the phrases.
-_CAPABILITY_SYNONYMS: tuple[tuple[frozenset[str], tuple[str, ...]], ...] = tuple(
-    (frozenset(canon(w) for w in triggers.split()), tuple(phrases.split(",")))
-    for triggers, phrases in (
-        (
-            "payload heavy capacity",
-            "heavy,heavy load,heavy loads,heavy lifting,heavy lift,heavy duty,high payload,"
-            "high capacity,payload,strong,lifting heavy,big loads",
-        ),
-        (
-            "precise precision fine",
-            "precise,precision,fine,fine movement,delicate,accurate,dexterous,exact",
-        ),
-        ("normal standard regular", "normal,standard,regular,ordinary,basic,simple"),
-        ("suction vacuum", "suction,vacuum,suction cup,suction cups,suction based"),
-        ("spray sprayer paint", "spray,sprayer,spraying,paint,painting,painter,spray gun"),
-        (
-            "camera vision inspection",
-            "camera,cameras,vision,imaging,inspection,inspect,visual,scanner,scanning",
-        ),
-        (
-            "cargo transport container",
-            "cargo,transport,transporting,carry,carrying,delivery,container,hauling,logistics",
-        ),
-        ("iaq air", "iaq,air quality,indoor air,air sensor,air sensors,gas sensor"),
-    )
-)
-_CAPABILITY_GENERIC = frozenset(
-    canon(w)
-    for w in _set("high low based type unit system tool device equipment module arm head with and")
-)
-
 
 def _words(text: str) -> list[str]:
     return [t.text for t in tokenize(text.lower())]
 
 
-_STOP = _GAP_WORDS | _set(
-    "and or for on in at to with from by into onto new all some any each every"
-)
-
-
 def _canons(text: str) -> tuple[str, ...]:
     """The catalogue words of a name, without the little words between them."""
-    return tuple(canon(w) for w in _words(text) if w not in _STOP)
+    return tuple(canon(w) for w in _words(text) if w not in STOP)
 
 
 @dataclass(frozen=True, slots=True)
@@ -241,7 +179,7 @@ class Linker:
                 variant = _canons(n)
                 if variant and variant not in group.primary:
                     group.primary.append(variant)
-                group.surfaces.update(w for w in _words(n) if w not in _STOP)
+                group.surfaces.update(w for w in _words(n) if w not in STOP)
         for group in self._groups.values():
             group.members.sort(key=partial(_member_order, group.key))
         df: dict[str, int] = defaultdict(int)
@@ -276,7 +214,7 @@ class Linker:
                 variant = _canons(name)
                 if not variant:
                     continue
-                surfaces.update(w for w in _words(name) if w not in _GAP_WORDS)
+                surfaces.update(w for w in _words(name) if w not in GAP_WORDS)
                 self._type_names.append((variant, rt))
                 head = variant[-1]
                 self._heads[head].add(rt)
@@ -298,14 +236,14 @@ class Linker:
             phrases = {_canons(cap.replace("_", " "))}
             if cap in p.capabilities:
                 phrases.add(_canons(p.capabilities[cap]))
-            phrases.update((c,) for c in words if count[c] == 1 and c not in _CAPABILITY_GENERIC)
-            for triggers, synonyms in _CAPABILITY_SYNONYMS:
+            phrases.update((c,) for c in words if count[c] == 1 and c not in CAPABILITY_GENERIC)
+            for triggers, synonyms in CAPABILITY_SYNONYMS:
                 if words & triggers:
                     phrases.update(_canons(s) for s in synonyms)
             for ph in phrases:
                 if ph:
                     self._cap_phrases.append((ph, cap))
-            surfaces.update(w for w in _words(cap.replace("_", " ")) if w not in _GAP_WORDS)
+            surfaces.update(w for w in _words(cap.replace("_", " ")) if w not in GAP_WORDS)
         self._cap_phrases.sort(key=lambda pc: -len(pc[0]))
         self._robot_surfaces = surfaces
         self._robot_vocab = (
@@ -352,11 +290,11 @@ class Linker:
     def _word(self, token: Token) -> _Word | None:
         """What catalogue words a token stands for: exactly, as a compound, or as a typo."""
         w = token.text
-        if w in _GAP_WORDS or w.isdigit():
+        if w in GAP_WORDS or w.isdigit():
             return None
         if known := self._known(w):
             return _Word(token, known, 1.0)
-        if len(w) < 4 or w in _NOT_TYPOS:
+        if len(w) < 4 or w in NOT_TYPOS:
             return None
         hit = process.extractOne(
             w, self._surface_list, scorer=fuzz.ratio, score_cutoff=_FUZZY_CUTOFF
@@ -414,7 +352,7 @@ class Linker:
                     current = []
                 current.append(word)
                 gap_ok = True
-            elif tok.text in _GAP_WORDS and current and joined:
+            elif tok.text in GAP_WORDS and current and joined:
                 gap_ok = True
             else:
                 if current:
@@ -428,7 +366,7 @@ class Linker:
 
     def _link_chunk(self, text: str, clause_start: int, chunk: list[_Word]) -> TaskMention | None:
         cs = {c for w in chunk for c in w.canons if c in self._task_vocab}
-        if not cs - _GENERIC:
+        if not cs - GENERIC:
             return None
         fuzzy = min(w.score for w in chunk)
         surfaces = {w.token.text for w in chunk}
@@ -460,12 +398,12 @@ class Linker:
             cover = 0.0
             for v in variants:
                 kv = set(v)
-                if not (cs & kv) - _GENERIC:
+                if not (cs & kv) - GENERIC:
                     continue
                 cover = max(cover, sum(self._weight.get(c, 1.0) for c in cs & kv))
                 if cs <= kv:
-                    missing = len(kv - cs - _GENERIC)
-                    if (cs - _GENERIC) == (kv - _GENERIC):
+                    missing = len(kv - cs - GENERIC)
+                    if (cs - GENERIC) == (kv - GENERIC):
                         exact.append(key)
                     if best_missing is None or missing < best_missing:
                         best_missing = missing
@@ -525,9 +463,9 @@ class Linker:
     @staticmethod
     def _is_modifier(text: str, clause_start: int, s: int) -> bool:
         words = _words(text[clause_start:s])
-        while words and words[-1] in _DETERMINERS:
+        while words and words[-1] in DETERMINERS:
             words.pop()
-        return bool(words) and words[-1] in _PREPOSITIONS
+        return bool(words) and words[-1] in PREPOSITIONS
 
     def _join(self, text: str, clause_start: int, mentions: list[TaskMention]) -> list[TaskMention]:
         """Two open mentions split by a verb ("windows must be installed") may name one task."""
@@ -716,7 +654,7 @@ class Linker:
             lo = i
             while lo > 0 and i - lo < 4:
                 prev = words[lo - 1][0]
-                if prev.text in _DETERMINERS or prev.text in _PREPOSITIONS:
+                if prev.text in DETERMINERS or prev.text in PREPOSITIONS:
                     break
                 if parse_count(prev.text) is not None or prev.text in (
                     "more",
@@ -734,7 +672,7 @@ class Linker:
             hi = i
             while hi + 1 < len(words) and hi - i < 12:
                 nxt = words[hi + 1][0]
-                if nxt.text in _PHRASE_END or any(a <= nxt.start < b for a, b in taken):
+                if nxt.text in PHRASE_END or any(a <= nxt.start < b for a, b in taken):
                     break
                 hi += 1
             region = words[lo : hi + 1]

@@ -8,7 +8,11 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from sitetwin.changes import Change
 
-__all__ = ["Clarification", "Extracted", "Interpretation"]
+__all__ = ["About", "Clarification", "Extracted", "Interpretation"]
+
+About = Literal["task", "robot", "amount", "time", "invalid", "confirm"]
+"""What a question asks for: which task / robot type, how much, which time, or what was meant
+by a change that cannot be applied or is too uncertain to apply."""
 
 Span = tuple[Annotated[int, Field(ge=0)], Annotated[int, Field(ge=0)]]
 
@@ -36,7 +40,7 @@ class Clarification(_Frozen):
     text: str
     candidates: list[str] = []
     """Ids the user may pick from (task, robot type or robot ids); empty if open."""
-    about: Literal["task", "robot", "amount", "time", "invalid", "confirm"] = "task"
+    about: About = "task"
 
 
 class Interpretation(_Frozen):

@@ -34,7 +34,7 @@ from sitetwin.errors import InputError
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention
-from sitetwin.nl.model import Clarification, Extracted, Interpretation
+from sitetwin.nl.model import About, Clarification, Extracted, Interpretation
 from sitetwin.nl.text import normalise
 
 __all__ = ["interpret_rules"]
@@ -141,17 +141,15 @@ class _Reader:
         question: str,
         span: tuple[int, int],
         candidates: Sequence[str] = (),
-        about: str = "task",
+        about: About = "task",
     ) -> None:
         self.out.append(
-            Clarification.model_validate(
-                {
-                    "question": question,
-                    "span": span,
-                    "text": self.original[span[0] : span[1]],
-                    "candidates": list(candidates),
-                    "about": about,
-                }
+            Clarification(
+                question=question,
+                span=span,
+                text=self.quote(span),
+                candidates=list(candidates),
+                about=about,
             )
         )
 
