@@ -124,8 +124,13 @@ class _Solve:
         s2 = self._solver(self._left())
         st2 = s2.solve(second.model)
         if st2 not in _STATUS or st2 == cp_model.INFEASIBLE:
-            # Keep phase 1's plan: it is feasible, only not polished.
-            return self._finish(first, s1, Status.FEASIBLE, "second phase found no plan in time")
+            # Keep phase 1's plan: it is feasible, only not polished. Its objective is
+            # evaluated on the plan; C_m x (makespan bound) is a valid bound.
+            w = self.opt.weights
+            bound = w.makespan * self.inst.to_hours(makespan_bound)
+            return self._finish(
+                first, s1, Status.FEASIBLE, "second phase found no plan in time", bound=bound
+            )
         status = Status.OPTIMAL if st2 == cp_model.OPTIMAL else Status.FEASIBLE
         if self.opt.lexicographic and not proven:
             status = Status.FEASIBLE
@@ -155,7 +160,16 @@ class _Solve:
                 if isinstance(x, cp_model.IntVar):
                     pm.model.add_hint(x, s.boolean_value(y))
 
-    def _finish(self, pm: PooledModel, s: cp_model.CpSolver, status: Status, msg: str) -> Result:
+    def _finish(
+        self,
+        pm: PooledModel,
+        s: cp_model.CpSolver,
+        status: Status,
+        msg: str,
+        *,
+        bound: float | None = None,
+    ) -> Result:
+        """Read the plan out of a solved model; ``bound`` overrides the solver's own."""
         scheduled: list[Scheduled] = []
         for tid in self.inst.tasks:
             tv = pm.vars[tid]
@@ -179,10 +193,24 @@ class _Solve:
         ]
         order = {tid: k for k, tid in enumerate(self.inst.project.tasks)}
         plan = Plan(tasks=sorted(rows, key=lambda a: (a.start_hours, order[a.id])))
+        if bound is not None:
+            return self._result(pm, status, plan, (self._evaluate(plan), bound), msg)
         norm = self.scale * self.opt.units_per_hour
-        objective = s.objective_value / norm
-        bound = s.best_objective_bound / norm
-        return self._result(pm, status, plan, (objective, bound), msg)
+        values = (s.objective_value / norm, s.best_objective_bound / norm)
+        return self._result(pm, status, plan, values, msg)
+
+    def _evaluate(self, plan: Plan) -> float:
+        """The full objective of a plan, in hours, computed from the plan itself."""
+        w, h = self.opt.weights, self.inst.to_hours
+        total = w.makespan * plan.makespan_hours
+        for a in plan.tasks:
+            total += w.sum_end * a.end_hours + w.team_size * len(a.robots)
+            if old := self.inst.previous.get(a.id):
+                total += w.assignment_change * len(set(a.robots) ^ set(old.robots))
+                total += w.time_change * (
+                    abs(a.start_hours - h(old.start)) + abs(a.end_hours - h(old.end))
+                )
+        return total
 
     def _result(
         self,
