@@ -371,6 +371,37 @@ CASES: list[tuple[str, str, list[Change]]] = [
     ("We lost both cargo robots to another site.", "big", [count("R1", -2)]),
     ("wall paintng will take 2h", "case", [dur("T13", 2)]),
     ("Installing the HVAC ducting takes 3 hours.", "case", [dur("T11", 3)]),
+    ("Wiring is pushed to hour 3.", "case", [SetEarliestStart(task="T12", hours=3)]),
+    ("The window installation got moved up by 20 minutes.", "case", [shift("T9", -1 / 3)]),
+    ("Let's do the site inspection after the HVAC duct installation.", "case", [dep("T11", "T14")]),
+    (
+        "The painting must happen only once the window installation is done.",
+        "case",
+        [dep("T9", "T13")],
+    ),
+    (
+        "Wiring and conduit installation are now independent of each other.",
+        "case",
+        [undep("T7", "T12")],
+    ),
+    (
+        "Window frame installation can go ahead without waiting for the frame delivery.",
+        "case",
+        [undep("T2", "T8")],
+    ),
+    ("We've added a third sprayer.", "case", [count("R6", 1)]),
+    (
+        "The owner doesn't want painting and window installation to happen at the same time.",
+        "case",
+        [conflict("T13", "T9")],
+    ),
+    ("Wall painting is now a 2-hour job.", "case", [dur("T13", 2)]),
+    ("Moving the duct will take 10 more minutes.", "case", [dur("T5", 0.25 + 1 / 6)]),
+    ("The duct delivery arrives at hour 1.", "case", [SetEarliestStart(task="T5", hours=1)]),
+    ("The drilling team is 1h late.", "case", [shift("T6", 1)]),
+    ("The painter is stuck in traffic and will be 40 minutes late.", "case", [shift("T13", 2 / 3)]),
+    ("Window installation duration: 45 minutes.", "case", [dur("T9", 0.75)]),
+    ("Framing the duct has been rescheduled to start 1 hour later.", "case", [shift("T10", 1)]),
 ]
 
 
@@ -407,6 +438,8 @@ NO_CHANGE: list[tuple[str, str]] = [
     ("Hey, just checking in - how is the painting going?", "case"),
     ("Electrical conduit installation has to wait for the wall drilling, as planned.", "case"),
     ("Moving the window frame takes a quarter of an hour.", "case"),
+    ("All the inspection robots are back.", "history"),
+    ("Drilling and HVAC duct installation are now independent of each other.", "case"),
 ]
 
 

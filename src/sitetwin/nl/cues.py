@@ -165,6 +165,14 @@ _SPECS: tuple[_Spec, ...] = (
         ),
     ),
     _Spec(D, _p(r"\bfrom\s+(?:§D|§N)\s+to\s+(?P<v>§D)")),
+    _Spec(D, _p(r"\bduration\s*(?::|=|-|of)\s*§H(?P<v>§D)")),
+    _Spec(
+        D,
+        _p(
+            r"\b(?:is|are|will\s+be|becomes|become)\s+(?:now\s+)?(?:an?\s+)?§H(?P<v>§D)\s+"
+            r"(?:job|task|operation|activity|effort)\b"
+        ),
+    ),
     _Spec(
         Kind.DURATION_DELTA,
         _p(
@@ -313,6 +321,13 @@ _SPECS: tuple[_Spec, ...] = (
             r"(?P<v>§TP)"
         ),
     ),
+    _Spec(
+        E,
+        _p(
+            r"\b(?:pushed|moved|postponed|delayed|rescheduled|shifted|deferred|put\s+off)"
+            r"(?:\s+back)?\s+(?:to|until|till)\s+(?P<v>§TP)"
+        ),
+    ),
     _Spec(E, _p(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
     _Spec(E, _p(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
     _Spec(
@@ -442,7 +457,8 @@ _SPECS: tuple[_Spec, ...] = (
             r"\b(?:dependency|dependence|precedence|link|relationship|relation|constraint"
             r"|ordering)\s+between\b(?=[^;]*\b(?:removed|dropped|deleted|lifted|cancel+ed|gone"
             r"|no\s+longer|not\s+needed|obsolete|scrapped)\b)"
-            r"|\b(?:are|is)\s+(?:now\s+)?independent\b(?!\s+(?:of|from))"
+            r"|\b(?:are|is)\s+(?:now\s+)?independent(?:\s+(?:of|from)\s+(?:each\s+other"
+            r"|one\s+another))?\b(?!\s+(?:of|from))"
         ),
     ),
     # --- conflicts: "X and Y can't run at the same time"
@@ -454,6 +470,13 @@ _SPECS: tuple[_Spec, ...] = (
         ),
     ),
     _Spec(CON, _p(rf"\b{_CANT}\s+overlap\b")),
+    _Spec(
+        CON,
+        _p(
+            r"\b(?:doesn't|does\s+not|don't|do\s+not|won't)\s+(?:want|allow|permit)\b[^;]{0,60}?"
+            rf"\bto\s+(?:be\s+)?(?:{_RUN}\s+)?(?:{_TOGETHER}|while)\b"
+        ),
+    ),
     _Spec(
         CON,
         _p(

@@ -256,8 +256,9 @@ class _Reader:
         """The task a cue is about: inside it, else just before it, else after, else earlier."""
         tasks = view.tasks
         inside = [m for m in tasks if m.start < cue.end and cue.start < m.end]
-        if inside:
-            return inside[0], False
+        settled = [m for m in inside if not m.ambiguous]
+        if settled:
+            return settled[0], False
         before = [m for m in tasks if m.start >= lo and m.end <= cue.start]
         if before:
             heads = [m for m in before if not m.modifier]
@@ -265,6 +266,8 @@ class _Reader:
         after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
         if after:
             return after[0], False
+        if inside:  # a cue word that is also a task word ("moved up by") is the last resort
+            return inside[0], False
         if view.robots or cue.kind is Kind.CLOCK:
             return None
         earlier = [m for m in tasks if m.end <= cue.start] or history
@@ -512,9 +515,9 @@ class _Reader:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
         if cue.kind is Kind.ROBOT_BACK:
             down = [r for r in self.project.robots_down if self.project.robot_by_id[r].type == rt]
-            if down:
-                for rid in down[: n or len(down)]:
-                    self.emit(RobotUp(robot=rid), span, conf)
+            for rid in down[: n or len(down)]:
+                self.emit(RobotUp(robot=rid), span, conf)
+            if down or n is None:  # "all ... are back" and none is down: nothing changes
                 return
         if not n:
             self.ask(f"How many {label} robots?", span, [rt], "amount")
