@@ -402,6 +402,21 @@ CASES: list[tuple[str, str, list[Change]]] = [
     ("The painter is stuck in traffic and will be 40 minutes late.", "case", [shift("T13", 2 / 3)]),
     ("Window installation duration: 45 minutes.", "case", [dur("T9", 0.75)]),
     ("Framing the duct has been rescheduled to start 1 hour later.", "case", [shift("T10", 1)]),
+    ("We are down to one cargo robot.", "big", [count("R1", -2)]),
+    ("Only one cargo robot is left.", "big", [count("R1", -2)]),
+    ("We have only two sprayers left.", "big", [count("R6", -1)]),
+    ("R1-1 and R1-2 are down.", "case", [RobotDown(robot="R1-1"), RobotDown(robot="R1-2")]),
+    ("The sprayer and the cargo robot are down.", "big", [count("R6", -1), count("R1", -1)]),
+    (
+        "Painting and wiring are both delayed by an hour.",
+        "case",
+        [shift("T13", 1), shift("T12", 1)],
+    ),
+    (
+        "Plastering and drywall installation take 3 hours each.",
+        "masonry",
+        [dur("M5", 3), dur("M4", 3)],
+    ),
 ]
 
 

@@ -47,6 +47,7 @@ class Kind(StrEnum):
     ROBOT_DOWN = "robot_down"
     ROBOT_ADDED = "robot_added"
     ROBOT_BACK = "robot_back"
+    ROBOT_TOTAL = "robot_total"
 
 
 VAGUE = frozenset({Kind.DURATION_VAGUE, Kind.SHIFT_VAGUE, Kind.CLOCK})
@@ -567,6 +568,14 @@ _SPECS: tuple[_Spec, ...] = (
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
             r"|deployed|got|get|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
+        ),
+    ),
+    _Spec(
+        Kind.ROBOT_TOTAL,
+        _p(
+            r"\b(?:(?:are|is|we're|we\s+are)\s+)?down\s+to\b"
+            r"|\bonly\b(?=\s+\S+(?:\s+\S+){0,4}?\s+(?:left|remaining|remain|remains|working"
+            r"|available|running)\b)"
         ),
     ),
     _Spec(

@@ -85,7 +85,7 @@ _SUBJECT_KINDS = frozenset(
         Kind.CLOCK,
     }
 )
-_ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK})
+_ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK, Kind.ROBOT_TOTAL})
 _FAMILY = {
     Kind.DURATION: "duration",
     Kind.DURATION_DELTA: "duration",
@@ -297,16 +297,20 @@ class _Reader:
             )
             return
         mention, carried = found
-        span = cue_span if carried else self._span(cue_span, (mention.start, mention.end))
-        if mention.ambiguous:
-            self.ask_task(mention)
-            return
-        key = (_FAMILY[cue.kind], *mention.targets)
+        # "Painting and wiring are both delayed": the subject and what is coordinated with it.
+        group = [mention] if carried else self._group(view.tasks, mention, leftwards=True)
+        span = cue_span if carried else self._span(cue_span, *[(m.start, m.end) for m in group])
+        for m in group:
+            if m.ambiguous:
+                self.ask_task(m)
+                return
+        targets = tuple(dict.fromkeys(t for m in group for t in m.targets))
+        key = (_FAMILY[cue.kind], *targets)
         if key in seen:
             return
         seen.add(key)
-        conf *= mention.confidence * (CARRIED if carried else 1.0)
-        for tid in mention.targets:
+        conf *= min(m.confidence for m in group) * (CARRIED if carried else 1.0)
+        for tid in targets:
             self._subject_change(cue, tid, span, conf)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
@@ -466,17 +470,29 @@ class _Reader:
         before = [r for r in view.robots if r.start >= lo and r.end <= cue.start]
         after = [r for r in view.robots if r.start >= cue.end and r.end <= hi]
         inside = [r for r in view.robots if r.start < cue.end and cue.start < r.end]
+        if cue.kind is Kind.ROBOT_TOTAL:  # "down to *one cargo robot*"
+            before = []
         if not (before or after or inside):
             return
         mention = before[-1] if before else (after[0] if after else inside[0])
-        key = ("robot", str(mention.start))
-        if key in seen:
-            return
         if cue.kind is Kind.ROBOT_ADDED and not (cue.strong or mention.addition):
             return
-        seen.add(key)
-        span = self._span((cue.start, cue.end), (mention.start, mention.end))
-        conf *= mention.confidence
+        # "R1-1 and R1-2 are down", "the sprayer and the cargo robot are down"
+        group = [mention]
+        for r in reversed(before[:-1]):
+            if not _COORDINATION.match(self.text[r.end : group[0].start]):
+                break
+            group.insert(0, r)
+        span = self._span((cue.start, cue.end), *[(r.start, r.end) for r in group])
+        for r in group:
+            key = ("robot", str(r.start))
+            if key not in seen:
+                seen.add(key)
+                self._one_robot(cue, r, span, conf * r.confidence)
+
+    def _one_robot(
+        self, cue: Cue, mention: RobotMention, span: tuple[int, int], conf: float
+    ) -> None:
         if mention.robot is not None:
             change: Change = (
                 RobotDown(robot=mention.robot)
@@ -490,7 +506,7 @@ class _Reader:
             cands = list(mention.candidates)
             if cue.kind is not Kind.ROBOT_ADDED and self.project.has_fleet:
                 cands = [c for c in cands if self.project.count(c) > 0] or cands
-            if len(cands) == 1 and mention.candidates and len(mention.candidates) > 1:
+            if len(cands) == 1 and len(mention.candidates) > 1:
                 rt, conf = cands[0], conf * 0.8
             else:
                 options = ", ".join(self.linker.type_label(c) for c in cands)
@@ -519,6 +535,12 @@ class _Reader:
                 self.emit(RobotUp(robot=rid), span, conf)
             if down or n is None:  # "all ... are back" and none is down: nothing changes
                 return
+        if cue.kind is Kind.ROBOT_TOTAL:
+            if count is None or count.n is None:
+                self.ask(f"How many {label} robots are left?", span, [rt], "amount")
+                return
+            self.emit(RobotCount(robot_type=rt, delta=count.n - self.project.count(rt)), span, conf)
+            return
         if not n:
             self.ask(f"How many {label} robots?", span, [rt], "amount")
             return
