@@ -264,3 +264,15 @@ def test_duration_is_exact_even_when_a_late_end_is_rewarded() -> None:
     assert t.robots == ["B-1"]
     assert (t.start_hours, t.end_hours) == (1.0, 3.0)
     assert bigm.objective == pytest.approx(1 + 3 + 2 + 2)
+
+
+def test_bigm_refuses_one_unit_per_robot_projects() -> None:
+    project = Project.model_validate(
+        {
+            "robot_types": {"A": {"capabilities": ["x", "y"], "count": 2}},
+            "tasks": {"t": {"duration_hours": 1, "requires": ["x", "y"]}},
+            "capability_mode": "one_per_robot",
+        }
+    )
+    with pytest.raises(InputError, match="capability_mode"):
+        solve_bigm(project)

@@ -168,12 +168,6 @@ def test_optional_interval_case_bigm_optimum() -> None:
     assert_valid(_optional_interval_case(), bigm.plan)
 
 
-@pytest.mark.xfail(
-    reason="CP-SAT 9.15.6755 wrongly proves makespan >= 7 units on the pooled model: an "
-    "optional mode interval sharing the task's start/end vars, in a NoOverlap, with "
-    "precedences on that end var (pooled reports 1756.25 for a plan worth 1506.25)",
-    strict=False,
-)
 def test_optional_interval_case_pooled_agrees() -> None:
     compare(_optional_interval_case())
 
@@ -189,11 +183,6 @@ def test_extra_old_robot_is_kept_when_changes_cost_more() -> None:
     assert_valid(project, bigm.plan, previous=previous, at_hours=0.5)
 
 
-@pytest.mark.xfail(
-    reason="the pooled model offers only inclusion-minimal teams, which is not optimum-"
-    "preserving under the replanning penalty when C_x > C_r (pooled: 2010 vs 2006)",
-    strict=False,
-)
 def test_extra_old_robot_pooled_agrees() -> None:
     project, previous, options = _extra_robot_case()
     bigm = solve_bigm(project, options, previous=previous, at_hours=0.5)

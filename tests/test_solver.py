@@ -10,8 +10,9 @@ import pytest
 
 from sitetwin.changes import AddConflict, RobotDown, SetDeadline, apply
 from sitetwin.domain import Project, load_project, paper_case_study, paper_catalogue
-from sitetwin.errors import InputError
-from sitetwin.plan.check import assert_valid
+from sitetwin.domain.coverage import team_covers
+from sitetwin.errors import InputError, UncoverableTaskError
+from sitetwin.plan.check import assert_valid, check
 from sitetwin.solver import SolveOptions, Status, Weights, solve
 
 SCENARIOS = Path(__file__).parent / "data" / "paper-scenarios"
@@ -125,3 +126,59 @@ def test_infeasible_when_every_capable_robot_is_down() -> None:
 def test_a_catalogue_without_fleet_is_a_clear_input_error() -> None:
     with pytest.raises(InputError, match="fleet"):
         solve(paper_catalogue())
+
+
+def _skills(mode: str) -> Project:
+    return Project.model_validate(
+        {
+            "robot_types": {
+                "A": {"capabilities": ["x", "y"], "count": 1},
+                "B": {"capabilities": ["x"], "count": 1},
+            },
+            "tasks": {
+                "both": {"duration_hours": 1, "requires": ["x", "y"]},
+                "x2": {"duration_hours": 1, "requires": {"x": 2}, "after": ["both"]},
+            },
+            "capability_mode": mode,
+        }
+    )
+
+
+def test_one_unit_per_robot_needs_a_robot_per_capability_unit() -> None:
+    """The MSPSP rule: a robot with two skills still covers only one unit of a task."""
+    amounts = solve(_skills("amounts"))
+    assert amounts.plan is not None
+    assert amounts.plan.by_id["both"].robots == ["A-1"]
+    units_project = _skills("one_per_robot")
+    units = solve(units_project)
+    assert units.status is Status.OPTIMAL and units.plan is not None
+    assert sorted(units.plan.by_id["both"].robots) == ["A-1", "B-1"]
+    assert sorted(units.plan.by_id["x2"].robots) == ["A-1", "B-1"]
+    assert_valid(units_project, units.plan)
+    lone = units.plan.model_copy(
+        update={"tasks": [a.model_copy(update={"robots": ["A-1"]}) if a.id == "both" else a
+                          for a in units.plan.tasks]}
+    )  # fmt: skip
+    assert [v.kind.value for v in check(units_project, lone)] == ["coverage"]
+
+
+def test_one_unit_per_robot_validation_counts_robots_not_amounts() -> None:
+    with pytest.raises(UncoverableTaskError, match="one unit per robot"):
+        Project.model_validate(
+            {
+                "robot_types": {"A": {"capabilities": ["x", "y"], "count": 1}},
+                "tasks": {"t": {"duration_hours": 1, "requires": ["x", "y"]}},
+                "capability_mode": "one_per_robot",
+            }
+        )
+
+
+def test_team_covers_is_a_matching_under_one_unit_per_robot() -> None:
+    caps = {"A": {"x": 1, "y": 1}, "B": {"x": 1}, "C": {"y": 1, "z": 1}}
+    assert team_covers({"x": 1, "y": 1}, {"A": 1}, caps, "amounts")
+    assert not team_covers({"x": 1, "y": 1}, {"A": 1}, caps, "one_per_robot")
+    assert team_covers({"x": 1, "y": 1}, {"A": 1, "B": 1}, caps, "one_per_robot")
+    assert team_covers({"x": 1, "y": 1, "z": 1}, {"A": 1, "B": 1, "C": 1}, caps, "one_per_robot")
+    # B must take x so that A is free for y: needs re-routing, not a greedy pick.
+    assert team_covers({"y": 1, "x": 1}, {"A": 1, "B": 1}, caps, "one_per_robot")
+    assert not team_covers({"x": 2, "z": 1}, {"A": 1, "C": 1}, caps, "one_per_robot")

@@ -11,6 +11,8 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from sitetwin.domain.coverage import CapabilityMode
+
 __all__ = ["Assignment", "Plan", "Project", "Robot", "RobotType", "Task", "robot_id"]
 
 Hours = Annotated[float, Field(allow_inf_nan=False)]
@@ -93,6 +95,9 @@ class Project(_Frozen):
     fleet: dict[str, Annotated[int, Field(ge=0)]] | None = None
     """Robot counts per type; overrides ``RobotType.count`` when given."""
     robots_down: list[str] = []
+    capability_mode: CapabilityMode = "amounts"
+    """``amounts``: a robot brings all its capabilities; ``one_per_robot``: one unit of one
+    capability per robot and task (the MSPSP rule). See ``domain.coverage``."""
 
     @model_validator(mode="after")
     def _validate(self) -> Project:

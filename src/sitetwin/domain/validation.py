@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING
 
+from sitetwin.domain.coverage import covered_units, team_covers
 from sitetwin.errors import (
     DependencyCycleError,
     InvalidValueError,
@@ -43,6 +44,11 @@ def _check_ids(project: Project) -> None:
                 raise DependencyCycleError([tid, tid])
         for rt in task.duration_hours_by_type:
             _require(types, rt, f"tasks.{tid}.duration_hours_by_type.{rt}", "robot type")
+        if task.duration_hours_by_type and project.capability_mode == "one_per_robot":
+            raise InvalidValueError(
+                "per-type durations need capability_mode 'amounts'",
+                field=f"tasks.{tid}.duration_hours_by_type",
+            )
     for i, pair in enumerate(project.conflicts):
         for j, tid in enumerate(pair):
             _require(project.tasks, tid, f"conflicts[{i}][{j}]", "task")
@@ -102,23 +108,25 @@ def topological_order(after: Mapping[str, Iterable[str]]) -> list[str]:
 
 
 def _check_coverage(project: Project) -> None:
-    """Every required capability amount must be reachable by the fleet (or the catalogue)."""
+    """Every task must be coverable by the whole fleet (or, without one, by the catalogue)."""
     has_fleet = project.has_fleet
-    totals: dict[str, int] = {}
-    for tname, rt in project.robot_types.items():
-        # Without a fleet, any number of robots of each type could be brought in.
-        n = project.count(tname) if has_fleet else 10**6
-        for cap, amount in rt.capabilities.items():
-            totals[cap] = totals.get(cap, 0) + n * amount
+    # Without a fleet, any number of robots of each type could be brought in.
+    team = {t: project.count(t) if has_fleet else 10**6 for t in project.robot_types}
+    caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
+    where = "the fleet" if has_fleet else "any robot type"
     for tid, task in project.tasks.items():
         for cap, amount in task.requires.items():
-            have = totals.get(cap, 0)
+            have = covered_units({cap: amount}, team, caps, project.capability_mode)
             if have < amount:
-                where = "the fleet" if has_fleet else "any robot type"
                 raise UncoverableTaskError(
                     f"requires {amount} x {cap!r} but {where} provides {have}",
                     field=f"tasks.{tid}.requires.{cap}",
                 )
+        if not team_covers(task.requires, team, caps, project.capability_mode):
+            raise UncoverableTaskError(
+                f"{where} cannot provide {dict(task.requires)} at once, one unit per robot",
+                field=f"tasks.{tid}.requires",
+            )
 
 
 def _check_windows(project: Project, order: list[str]) -> None:

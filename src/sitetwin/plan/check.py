@@ -17,6 +17,7 @@ from enum import StrEnum
 
 from pydantic import BaseModel, ConfigDict
 
+from sitetwin.domain.coverage import covered_units, team_covers
 from sitetwin.domain.models import Assignment, Plan, Project
 from sitetwin.errors import SiteTwinError
 from sitetwin.plan.frozen import EPS, frozen_tasks
@@ -209,15 +210,15 @@ def _check_entry(project: Project, a: Assignment, frozen: bool, out: list[Violat
     team = [rid for rid in dict.fromkeys(a.robots) if rid in robots]
     types = {robots[rid].type for rid in team}
     if a.robots and not frozen:
-        provided: Counter[str] = Counter()
-        for rid in team:
-            provided.update(project.robot_types[robots[rid].type].capabilities)
-        short = [
-            f"{cap} x{need} (has {provided[cap]})"
-            for cap, need in task.requires.items()
-            if provided[cap] < need
-        ]
-        if short:
+        counts = Counter(robots[rid].type for rid in team)
+        caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
+        mode = project.capability_mode
+        if not team_covers(task.requires, counts, caps, mode):
+            short = [
+                f"{cap} x{need} (has {have})"
+                for cap, need in task.requires.items()
+                if (have := covered_units({cap: need}, counts, caps, mode)) < need
+            ] or [f"{dict(task.requires)} at once, one unit per robot"]
             add(
                 ViolationKind.COVERAGE,
                 f"task {tid} lacks {', '.join(short)} with team {_team(team)}",

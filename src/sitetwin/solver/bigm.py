@@ -262,6 +262,11 @@ def solve_bigm(
     options = options or SolveOptions()
     if not project.has_fleet:
         raise InputError("the project has no fleet: give robot counts", field="fleet")
+    if project.capability_mode != "amounts":
+        raise InputError(
+            "the big-M reference model implements the paper's additive capabilities only",
+            field="capability_mode",
+        )
     clock = time.monotonic()
     inst = build_instance(project, options, previous=previous, at_hours=at_hours)
     for tid, t in inst.tasks.items():

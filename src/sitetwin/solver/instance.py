@@ -9,7 +9,9 @@ import math
 from dataclasses import dataclass, field
 from itertools import product
 
+from sitetwin.domain.coverage import team_covers
 from sitetwin.domain.models import Plan, Project, Task
+from sitetwin.errors import SolverError
 from sitetwin.plan.frozen import frozen_tasks
 from sitetwin.solver.options import SolveOptions
 
@@ -76,6 +78,9 @@ class Instance:
     horizon: int
     at: int = 0
     previous: dict[str, Previous] = field(default_factory=dict)
+    assignment: bool = False
+    """Robots are chosen one by one (``one_per_robot`` projects): each task then has one
+    pseudo-mode with an empty team, and the model assigns robots to capability units."""
 
     def to_hours(self, units: int) -> float:
         return units * self.options.time_unit_hours
@@ -94,7 +99,10 @@ def minimal_teams(task: Task, project: Project, available: dict[str, int]) -> li
 
     Extra robots never shorten a task, so minimal teams keep every optimum.
     """
+    if project.capability_mode == "one_per_robot":
+        return _unit_teams(task, project, available)
     need = task.requires
+    caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
     useful = [
         t
         for t, rt in project.robot_types.items()
@@ -102,27 +110,71 @@ def minimal_teams(task: Task, project: Project, available: dict[str, int]) -> li
     ]
     bounds = []
     for t in useful:
-        caps = project.robot_types[t].capabilities
-        most = max(math.ceil(need[c] / caps[c]) for c in need if caps.get(c, 0) > 0)
+        most = max(math.ceil(need[c] / caps[t][c]) for c in need if caps[t].get(c, 0) > 0)
         bounds.append(range(min(most, available[t]) + 1))
-
-    def covers(counts: dict[str, int]) -> bool:
-        return all(
-            sum(n * project.robot_types[t].capabilities.get(c, 0) for t, n in counts.items())
-            >= amount
-            for c, amount in need.items()
-        )
 
     teams: list[dict[str, int]] = []
     for combo in product(*bounds):
         counts = {t: n for t, n in zip(useful, combo, strict=True) if n}
-        if not counts or not covers(counts):
+        if not counts or not team_covers(need, counts, caps):
             continue
-        if all(not covers({**counts, t: counts[t] - 1}) for t in counts):
+        if all(not team_covers(need, {**counts, t: counts[t] - 1}, caps) for t in counts):
             teams.append(counts)
             if len(teams) > MAX_MODES:
                 break
     return teams
+
+
+def _unit_teams(task: Task, project: Project, available: dict[str, int]) -> list[dict[str, int]]:
+    """Minimal teams when each robot gives one unit: one robot per required unit, found by
+    assigning every unit a robot type that has the capability (identical units in order)."""
+    units = sorted(c for c, n in task.requires.items() for _ in range(n))
+    types = [t for t in project.robot_types if available.get(t, 0) > 0]
+    has = {t: project.robot_types[t].capabilities for t in types}
+    found: set[tuple[tuple[str, int], ...]] = set()
+    used: dict[str, int] = dict.fromkeys(types, 0)
+
+    def assign(k: int, lowest: int) -> None:
+        if len(found) > MAX_MODES:
+            return
+        if k == len(units):
+            found.add(tuple(sorted((t, n) for t, n in used.items() if n)))
+            return
+        same = k > 0 and units[k] == units[k - 1]
+        for i in range(lowest if same else 0, len(types)):
+            t = types[i]
+            if has[t].get(units[k], 0) > 0 and used[t] < available[t]:
+                used[t] += 1
+                assign(k + 1, i)
+                used[t] -= 1
+
+    assign(0, 0)
+    return [dict(team) for team in sorted(found)]
+
+
+def _keeping_old_robots(
+    teams: list[dict[str, int]], old: tuple[str, ...], project: Project, available: dict[str, int]
+) -> list[dict[str, int]]:
+    """Minimal teams plus their supersets that keep robots of the old team.
+
+    When changing a robot costs more than an extra team member (C_x > C_r), keeping an old
+    robot the task no longer needs can be optimal; other extra robots never are.
+    """
+    kept: dict[str, int] = {}
+    for r in old:
+        if (robot := project.robot_by_id.get(r)) and r not in project.robots_down:
+            kept[robot.type] = kept.get(robot.type, 0) + 1
+    out: dict[tuple[tuple[str, int], ...], dict[str, int]] = {}
+    for team in teams:
+        types = sorted(set(team) | set(kept))
+        ranges = [
+            range(team.get(t, 0), min(max(team.get(t, 0), kept.get(t, 0)), available[t]) + 1)
+            for t in types
+        ]
+        for combo in product(*ranges):
+            bigger = {t: n for t, n in zip(types, combo, strict=True) if n}
+            out.setdefault(tuple(sorted(bigger.items())), bigger)
+    return list(out.values())
 
 
 def build_instance(
@@ -157,17 +209,34 @@ def build_instance(
             else:
                 prev[a.id] = Previous(start, end, tuple(a.robots))
 
+    assignment = project.capability_mode == "one_per_robot"
     tasks: dict[str, TaskData] = {}
     for tid, task in project.tasks.items():
         if tid in frozen:
             continue
-        modes = tuple(
-            Mode(
-                team=tuple(sorted(team.items())),
-                duration=_units_up(task.duration_for(set(team)), unit),
+        if assignment:
+            caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
+            coverable = team_covers(task.requires, capacity, caps, project.capability_mode)
+            modes: tuple[Mode, ...] = ()
+            if coverable:
+                modes = (Mode((), _units_up(task.duration_hours, unit)),)
+        else:
+            teams = minimal_teams(task, project, capacity)
+            w = options.weights
+            if tid in prev and w.assignment_change > w.team_size:
+                teams = _keeping_old_robots(teams, prev[tid].robots, project, capacity)
+            modes = tuple(
+                Mode(
+                    team=tuple(sorted(team.items())),
+                    duration=_units_up(task.duration_for(set(team)), unit),
+                )
+                for team in teams
             )
-            for team in minimal_teams(task, project, capacity)
-        )
+            if len(modes) > MAX_MODES:
+                raise SolverError(
+                    f"task {tid} can be staffed by more than {MAX_MODES} different teams; "
+                    "split its requirements or use capability_mode one_per_robot"
+                )
         deadline = None
         if task.deadline_hours is not None:
             deadline = _units_down(task.deadline_hours, unit)
@@ -194,4 +263,5 @@ def build_instance(
         horizon=latest + longest,
         at=at,
         previous=prev,
+        assignment=assignment,
     )

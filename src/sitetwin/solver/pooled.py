@@ -55,7 +55,9 @@ class PooledModel:
         self._add_conflicts()
         self._add_makespan()
         self.robot_choice: dict[tuple[str, str], cp_model.IntVar] = {}
-        if inst.previous:
+        if inst.assignment:
+            self._add_unit_assignment()
+        elif inst.previous:
             self._add_robot_choice()
         elif not soft:
             self._break_copy_symmetry()
@@ -82,10 +84,17 @@ class PooledModel:
                 tv = _TaskVars(start, end, interval, size)
                 chosen = []
                 for k, mode in enumerate(t.modes):
+                    # Each mode interval has its own start, tied to the task's only when the
+                    # mode is chosen: CP-SAT 9.15 mis-propagates optional intervals of
+                    # different sizes that share one start/end pair (wrong "optimum"; see
+                    # tests/test_pooled_vs_bigm.py::test_optional_interval_case_pooled_agrees).
                     x = m.new_bool_var(f"mode[{t.id},{k}]")
-                    iv = m.new_optional_interval_var(
-                        start, mode.duration, end, x, f"task[{t.id},{k}]"
+                    own = m.new_int_var(lb, h, f"start[{t.id},{k}]")
+                    iv = m.new_optional_fixed_size_interval_var(
+                        own, mode.duration, x, f"task[{t.id},{k}]"
                     )
+                    m.add(own == start).only_enforce_if(x)
+                    m.add(size == mode.duration).only_enforce_if(x)
                     tv.modes.append((mode, iv, x))
                     chosen.append(x)
                 m.add_exactly_one(chosen)
@@ -199,6 +208,62 @@ class PooledModel:
         for b in end_sum_bounds(self.inst):
             self.model.add(cp_model.LinearExpr.sum([self.vars[t].end for t in b.tasks]) >= b.value)
 
+    def _add_unit_assignment(self) -> None:
+        """``one_per_robot`` projects: every robot of a task's team covers one capability unit.
+
+        Per robot a NoOverlap of the tasks it may do; per capability a redundant cumulative
+        (fixed demands, so it propagates well) over the robots that have it.
+        """
+        m, inst = self.model, self.inst
+        caps = {t: rt.capabilities for t, rt in inst.project.robot_types.items()}
+        per_robot: dict[str, list[cp_model.IntervalVar]] = {}
+        for f in inst.frozen.values():
+            for r in f.robots:
+                if f.end > inst.at:
+                    lo = max(f.start, inst.at)
+                    iv = m.new_fixed_size_interval_var(lo, f.end - lo, f"held[{f.id},{r}]")
+                    per_robot.setdefault(r, []).append(iv)
+        for tid in inst.tasks:
+            tv = self.vars[tid]
+            need = inst.project.tasks[tid].requires
+            units: dict[str, list[cp_model.IntVar]] = {c: [] for c in need}
+            for rtype, robots in inst.robots_of.items():
+                skills = [c for c in need if caps[rtype].get(c, 0) > 0]
+                for r in robots if skills else ():
+                    y = m.new_bool_var(f"robot[{tid},{r}]")
+                    zs = [m.new_bool_var(f"unit[{tid},{r},{c}]") for c in skills]
+                    for c, z in zip(skills, zs, strict=True):
+                        units[c].append(z)
+                    m.add(cp_model.LinearExpr.sum(zs) == y)
+                    iv = m.new_optional_interval_var(tv.start, tv.size, tv.end, y, f"on[{tid},{r}]")
+                    per_robot.setdefault(r, []).append(iv)
+                    self.robot_choice[tid, r] = y
+            for c, zs in units.items():
+                m.add(cp_model.LinearExpr.sum(zs) == need[c])
+        for intervals in per_robot.values():
+            if len(intervals) > 1:
+                m.add_no_overlap(intervals)
+        up = [r for robots in inst.robots_of.values() for r in robots]
+        skill_holders = {
+            c: sum(1 for r in up if caps[inst.project.robot_by_id[r].type].get(c, 0) > 0)
+            for task in inst.project.tasks.values()
+            for c in task.requires
+        }
+        for c, holders in skill_holders.items():
+            users = [
+                (self.vars[tid].interval, inst.project.tasks[tid].requires[c])
+                for tid in inst.tasks
+                if c in inst.project.tasks[tid].requires
+            ]
+            if sum(n for _, n in users) > holders:
+                m.add_cumulative([iv for iv, _ in users], [n for _, n in users], holders)
+        busy = [
+            (self.vars[tid].interval, sum(inst.project.tasks[tid].requires.values()))
+            for tid in inst.tasks
+        ]
+        if sum(n for _, n in busy) > len(up):
+            m.add_cumulative([iv for iv, _ in busy], [n for _, n in busy], len(up))
+
     def _break_copy_symmetry(self) -> None:
         """Identical copies of a task group are interchangeable: order them by one task."""
         for chain in identical_copies(self.inst):
@@ -210,6 +275,8 @@ class PooledModel:
     def team_size(self) -> LinearExpr:
         """Robots over all tasks (frozen ones count as constants, so objectives compare)."""
         frozen = sum(len(f.robots) for f in self.inst.frozen.values())
+        if self.inst.assignment:
+            return cp_model.LinearExpr.sum([frozen, *self.robot_choice.values()])
         terms = [x * m.size for tv in self.vars.values() for m, _, x in tv.modes]
         return cp_model.LinearExpr.sum([frozen, *terms])
 

@@ -41,9 +41,9 @@ def _labels(inst: Instance, rounds: int = 3) -> dict[str, str]:
     for t in inst.tasks.values():
         for p in t.after:
             succ[p].append(t.id)
+    needs = {tid: sorted(inst.project.tasks[tid].requires.items()) for tid in inst.tasks}
     label = {
-        tid: repr((t.modes, t.release, t.deadline, sum(1 for p in t.after if p in inst.frozen)))
-        for tid, t in inst.tasks.items()
+        tid: repr((t.modes, needs[tid], t.release, t.deadline)) for tid, t in inst.tasks.items()
     }
     for _ in range(rounds):
         label = {
