@@ -30,4 +30,4 @@ fi
 if [ ! -x .venv/bin/python ]; then
     "$PY" -m venv .venv 2>/dev/null || { apt_install python3-venv; rm -rf .venv; "$PY" -m venv .venv; }
 fi
-.venv/bin/python -m pip install -q --disable-pip-version-check -c requirements.lock -e '.[dev,bim]'
+.venv/bin/python -m pip install -q --disable-pip-version-check -c requirements.lock -e '.[dev,bim,llm]'
