@@ -17,6 +17,7 @@ from rich.table import Table
 
 from sitetwin import __version__
 from sitetwin.bench.cli import bench_app
+from sitetwin.bim.cli import ifc_app
 from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
@@ -39,6 +40,7 @@ app = typer.Typer(
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
 app.add_typer(bench_app, name="bench")
+app.add_typer(ifc_app, name="ifc")
 
 ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
