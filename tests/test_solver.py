@@ -39,6 +39,8 @@ def test_minimum_makespan_matches_the_independent_model(row: dict[str, str]) -> 
     result = solve(project, MAKESPAN_ONLY)
     assert result.status is Status.OPTIMAL
     assert result.makespan_hours == pytest.approx(float(row["min_makespan_hours"]))
+    assert result.objective == pytest.approx(1000 * float(row["min_makespan_hours"]))
+    assert result.bound == pytest.approx(result.objective)
     assert result.plan is not None
     assert_valid(project, result.plan)
 
@@ -121,6 +123,22 @@ def test_infeasible_when_every_capable_robot_is_down() -> None:
     result = solve(project)
     assert result.status is Status.INFEASIBLE
     assert "lift" in result.message and "down" in result.message
+
+
+def test_a_task_needing_no_robot_just_takes_time() -> None:
+    """E.g. concrete curing: it has a duration and precedences but no team."""
+    project = _project(
+        tasks={
+            "pour": {"duration_hours": 1, "requires": ["lift"]},
+            "cure": {"duration_hours": 2, "requires": {}, "after": ["pour"]},
+            "strip": {"duration_hours": 0.5, "requires": ["lift"], "after": ["cure"]},
+        }
+    )
+    result = solve(project)
+    assert result.plan is not None
+    assert result.plan.by_id["cure"].robots == []
+    assert result.makespan_hours == pytest.approx(3.5)
+    assert_valid(project, result.plan)
 
 
 def test_a_catalogue_without_fleet_is_a_clear_input_error() -> None:

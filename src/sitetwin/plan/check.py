@@ -195,7 +195,7 @@ def _check_entry(project: Project, a: Assignment, frozen: bool, out: list[Violat
     def add(kind: ViolationKind, message: str, robots: Iterable[str] = ()) -> None:
         out.append(Violation(kind=kind, tasks=(tid,), robots=tuple(robots), message=message))
 
-    if not a.robots:
+    if not a.robots and task.requires:
         add(ViolationKind.EMPTY_TEAM, f"task {tid} has no robots")
     for rid, n in Counter(a.robots).items():
         if rid not in robots:

@@ -97,25 +97,62 @@ def _units_down(hours: float, unit: float) -> int:
 def minimal_teams(task: Task, project: Project, available: dict[str, int]) -> list[dict[str, int]]:
     """Inclusion-minimal multisets of robot types (within availability) covering ``task``.
 
-    Extra robots never shorten a task, so minimal teams keep every optimum.
+    Extra robots never shorten a task, so minimal teams keep every optimum. Capabilities
+    that no robot type shares are independent: each such component is enumerated on its own
+    and the teams are their products (an RCPSP task with four resources has one team, not
+    the product of four demand ranges).
     """
-    if project.capability_mode == "one_per_robot":
-        return _unit_teams(task, project, available)
-    need = task.requires
     caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
-    useful = [
-        t
-        for t, rt in project.robot_types.items()
-        if available.get(t, 0) > 0 and any(rt.capabilities.get(c, 0) > 0 for c in need)
+    per_component = [
+        _component_teams({c: task.requires[c] for c in comp_caps}, comp_types, caps, available)
+        for comp_caps, comp_types in _components(task.requires, caps, available)
     ]
+    teams: list[dict[str, int]] = []
+    for parts in product(*per_component):
+        teams.append({t: n for part in parts for t, n in part.items()})
+        if len(teams) > MAX_MODES:
+            break
+    return teams
+
+
+def _components(
+    need: dict[str, int], caps: dict[str, dict[str, int]], available: dict[str, int]
+) -> list[tuple[list[str], list[str]]]:
+    """Connected components of the needed-capability / useful-type graph."""
+    useful = {
+        t: [c for c in need if caps[t].get(c, 0) > 0] for t in caps if available.get(t, 0) > 0
+    }
+    useful = {t: cs for t, cs in useful.items() if cs}
+    left = list(need)
+    out: list[tuple[list[str], list[str]]] = []
+    while left:
+        comp_caps, comp_types, frontier = {left[0]}, set(), [left[0]]
+        while frontier:
+            c = frontier.pop()
+            for t, cs in useful.items():
+                if c in cs and t not in comp_types:
+                    comp_types.add(t)
+                    new = set(cs) - comp_caps
+                    comp_caps |= new
+                    frontier.extend(new)
+        left = [c for c in left if c not in comp_caps]
+        out.append((sorted(comp_caps), sorted(comp_types)))
+    return out
+
+
+def _component_teams(
+    need: dict[str, int],
+    types: list[str],
+    caps: dict[str, dict[str, int]],
+    available: dict[str, int],
+) -> list[dict[str, int]]:
     bounds = []
-    for t in useful:
+    for t in types:
         most = max(math.ceil(need[c] / caps[t][c]) for c in need if caps[t].get(c, 0) > 0)
         bounds.append(range(min(most, available[t]) + 1))
-
     teams: list[dict[str, int]] = []
     for combo in product(*bounds):
-        counts = {t: n for t, n in zip(useful, combo, strict=True) if n}
+        counts = {t: n for t, n in zip(types, combo, strict=True) if n}
         if not counts or not team_covers(need, counts, caps):
             continue
         if all(not team_covers(need, {**counts, t: counts[t] - 1}, caps) for t in counts):
@@ -123,33 +160,6 @@ def minimal_teams(task: Task, project: Project, available: dict[str, int]) -> li
             if len(teams) > MAX_MODES:
                 break
     return teams
-
-
-def _unit_teams(task: Task, project: Project, available: dict[str, int]) -> list[dict[str, int]]:
-    """Minimal teams when each robot gives one unit: one robot per required unit, found by
-    assigning every unit a robot type that has the capability (identical units in order)."""
-    units = sorted(c for c, n in task.requires.items() for _ in range(n))
-    types = [t for t in project.robot_types if available.get(t, 0) > 0]
-    has = {t: project.robot_types[t].capabilities for t in types}
-    found: set[tuple[tuple[str, int], ...]] = set()
-    used: dict[str, int] = dict.fromkeys(types, 0)
-
-    def assign(k: int, lowest: int) -> None:
-        if len(found) > MAX_MODES:
-            return
-        if k == len(units):
-            found.add(tuple(sorted((t, n) for t, n in used.items() if n)))
-            return
-        same = k > 0 and units[k] == units[k - 1]
-        for i in range(lowest if same else 0, len(types)):
-            t = types[i]
-            if has[t].get(units[k], 0) > 0 and used[t] < available[t]:
-                used[t] += 1
-                assign(k + 1, i)
-                used[t] -= 1
-
-    assign(0, 0)
-    return [dict(team) for team in sorted(found)]
 
 
 def _keeping_old_robots(

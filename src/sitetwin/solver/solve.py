@@ -113,6 +113,12 @@ class _Solve:
                 first, Status.UNKNOWN, None, None, "no plan found in the time limit"
             )
         best_makespan, makespan_bound = int(s1.value(first.makespan)), int(s1.best_objective_bound)
+        if self._makespan_only():
+            # Phase 1 solved the whole problem; its objective is C_m x makespan (in hours).
+            c_m, h = self.opt.weights.makespan, self.inst.to_hours
+            status = _STATUS[st1]
+            bound = c_m * h(makespan_bound)
+            return self._finish(first, s1, status, "", bound=bound)
 
         second = PooledModel(self.inst)
         proven = st1 == cp_model.OPTIMAL
@@ -135,6 +141,12 @@ class _Solve:
         if self.opt.lexicographic and not proven:
             status = Status.FEASIBLE
         return self._finish(second, s2, status, "")
+
+    def _makespan_only(self) -> bool:
+        """Nothing but the makespan counts (e.g. RCPSP benchmarks): one phase is enough."""
+        w = self.opt.weights
+        penalised = bool(self.inst.previous) and (w.assignment_change or w.time_change)
+        return not (w.sum_end or w.team_size or penalised)
 
     def _objective(self, pm: PooledModel, *, with_makespan: bool) -> cp_model.LinearExpr:
         wm, ws, wr, wx, wt = self.w
