@@ -8,7 +8,7 @@ from datetime import datetime, timedelta
 from pathlib import Path
 
 import pytest
-from bimtest import by_identification, ifc2x3_model
+from bimtest import by_identification, ifc2x3_model, ifc4_schedule
 from conftest import START, Solved
 
 from sitetwin.bim._ifc import open_model, pset
@@ -21,8 +21,10 @@ from sitetwin.bim.asbuilt import (
     mark_as_built,
     mark_started,
     model_revision,
+    schedule_start,
 )
 from sitetwin.bim.errors import (
+    IfcFileError,
     RevisionConflictError,
     TaskNotInModelError,
     UnsupportedSchemaError,
@@ -180,3 +182,22 @@ def test_current_model_is_one_consistent_snapshot(solved: Solved, schedule: Path
     mark_as_built(schedule, "T1", a.robots, _at(a.start_hours), _at(a.end_hours))
     newer = current_model(schedule)
     assert newer.revision == 2 and newer.sha256 != snap.sha256
+
+
+def test_write_back_into_a_foreign_schedule(tmp_path: Path) -> None:
+    """A model whose schedule came from another tool takes write-backs too (by Identification)."""
+    model = tmp_path / "hand.ifc"
+    ifc4_schedule(model)
+    first = mark_as_built(model, "W.1", ["R1-1"], _at(0), _at(0.25))
+    assert list(first.products.values()) == [IN_PROGRESS]  # the wall still needs W.2
+    second = mark_as_built(model, "W.2", ["R4-1"], _at(0.25), _at(1.75))
+    assert list(second.products.values()) == [AS_BUILT]
+    assert (first.revision, second.revision) == (1, 2)
+    assert schedule_start(model) is None  # not a sitetwin schedule
+
+
+def test_schedule_start_and_missing_model(schedule: Path, tmp_path: Path) -> None:
+    assert schedule_start(schedule) == START
+    with pytest.raises(IfcFileError, match=r"gone\.ifc: no such file"):
+        mark_as_built(tmp_path / "gone.ifc", "T1", ["R1-1"], _at(0), _at(1))
+    assert not (tmp_path / "gone.ifc.lock").exists()

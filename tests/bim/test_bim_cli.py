@@ -101,6 +101,11 @@ def _bad_inputs(d: Path, site: Path) -> list[tuple[list[str | Path], str, Path]]
         ),
         (["ifc", "import", DEMO, "-o", out], "no IfcWorkSchedule with tasks", out),
         (
+            ["ifc", "import", DEMO, "--mapping", MAPPING, "-o", d / "nowhere" / "site.yaml"],
+            "nowhere/site.yaml: cannot write: No such file or directory",
+            d / "nowhere" / "site.yaml",
+        ),
+        (
             ["ifc", "export", site / "site.yaml", d / "other-plan.json", "-o", d / "kept.ifc"],
             "other-plan.json: not a plan of",
             d / "kept.ifc",

@@ -174,3 +174,47 @@ def test_case_study_file_exports_too(solved: Solved, tmp_path: Path) -> None:
     shutil.copy(DEMO, tmp_path / "unused.ifc")
     summary = write_schedule(out, paper_case_study(), solved.plan, start=START)
     assert summary.sequences == 13 and summary.resources == 7
+
+
+def test_ifc4x3_models_take_schedules(solved: Solved, tmp_path: Path) -> None:
+    base = tmp_path / "ifc4x3.ifc"
+    f = ifcopenshell.api.project.create_file(version="IFC4X3")
+    ifcopenshell.api.root.create_entity(f, ifc_class="IfcProject", name="Alignment job")
+    f.write(str(base))
+    out = tmp_path / "out.ifc"
+    write_schedule(out, solved.imported.project, solved.plan, start=START, model=base)
+    model = open_model(out)
+    assert model.schema_identifier == "IFC4X3_ADD2"
+    assert validation_errors(model) == []
+    assert import_model(out).project.tasks == solved.imported.project.tasks
+
+
+def test_re_export_adds_a_newer_schedule(solved: Solved, tmp_path: Path) -> None:
+    """A replan exported into the exported model: import and write-back use the newest."""
+    from sitetwin.bim.asbuilt import mark_as_built
+
+    project, link = solved.imported.project, solved.imported.link
+    later = Plan(
+        tasks=[
+            a.model_copy(update={"start_hours": a.start_hours + 1, "end_hours": a.end_hours + 1})
+            for a in solved.plan.tasks
+        ]
+    )
+    out = tmp_path / "twice.ifc"
+    write_schedule(out, project, later, start=START, model=solved.schedule, link=link)
+    model = open_model(out)
+    schedules = model.by_type("IfcWorkSchedule")
+    assert len(schedules) == 2 and validation_errors(model) == []
+    gids = [e.GlobalId for e in model.by_type("IfcRoot")]
+    assert len(gids) == len(set(gids))
+    again = import_model(out)
+    assert again.schedule is not None and f"#{max(s.id() for s in schedules)}" in again.schedule
+    a = later.by_id["T1"]
+    mark_as_built(out, "T1", a.robots, START, START)
+    model = open_model(out)
+    newest = max(schedules, key=lambda s: s.id()).id()
+    statuses = set()
+    for task in (t for t in model.by_type("IfcTask") if t.Identification == "T1"):
+        ws: Any = ifcopenshell.util.sequence.get_task_work_schedule(task)
+        statuses.add((task.Status, ws.id()))
+    assert statuses == {("COMPLETED", newest), ("NOT STARTED", min(s.id() for s in schedules))}

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
         mark_as_built,
         mark_started,
         model_revision,
+        schedule_start,
     )
     from sitetwin.bim.errors import (
         IfcFileError,
@@ -50,6 +51,7 @@ _WHERE = {
     "mark_as_built": "asbuilt",
     "mark_started": "asbuilt",
     "model_revision": "asbuilt",
+    "schedule_start": "asbuilt",
     "IfcFileError": "errors",
     "LinkError": "errors",
     "PlanMismatchError": "errors",
@@ -109,6 +111,7 @@ __all__ = [
     "mark_as_built",
     "mark_started",
     "model_revision",
+    "schedule_start",
     "write_schedule",
 ]
 

@@ -15,13 +15,21 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from sitetwin.errors import FileFormatError
+
 __all__ = ["atomic_write", "locked", "sha256_bytes", "sha256_file"]
 
 
 def atomic_write(path: str | Path, data: bytes) -> None:
-    """Replace ``path`` with ``data`` in one rename (temp file + fsync + ``os.replace``)."""
+    """Replace ``path`` with ``data`` in one rename (temp file + fsync + ``os.replace``).
+
+    OS errors (no such directory, no permission) become a one-line ``FileFormatError``.
+    """
     target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent or ".", prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as e:
+        raise FileFormatError(f"cannot write: {e.strerror or e}", path=str(target)) from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -32,9 +40,11 @@ def atomic_write(path: str | Path, data: bytes) -> None:
         else:
             os.chmod(tmp, 0o644)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as e:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(e, OSError):
+            raise FileFormatError(f"cannot write: {e.strerror or e}", path=str(target)) from None
         raise
 
 

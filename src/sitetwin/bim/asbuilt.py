@@ -27,6 +27,7 @@ from sitetwin.bim._ifc import (
     ident,
     ifcopenshell,
     open_model,
+    parse_datetime,
     set_pset,
 )
 from sitetwin.bim.errors import (
@@ -50,6 +51,7 @@ __all__ = [
     "mark_as_built",
     "mark_started",
     "model_revision",
+    "schedule_start",
 ]
 
 UNBUILT, IN_PROGRESS, AS_BUILT = "unbuilt", "in progress", "as-built"
@@ -143,6 +145,8 @@ def _write(
             f"{format_datetime(actual_start)}",
             field="actual_finish",
         )
+    if not Path(path).is_file():
+        raise IfcFileError("no such file", path=path)
     with locked(path):
         model = open_model(path)
         if model.schema == "IFC2X3":
@@ -266,6 +270,23 @@ def current_model(model_path: str | Path) -> ModelSnapshot:
 def model_revision(model_path: str | Path) -> int:
     """The revision stored in the model (0 if sitetwin never wrote it)."""
     return read_revision(open_model(model_path))
+
+
+def schedule_start(model_path: str | Path) -> datetime | None:
+    """Wall-clock time of plan hour 0: StartTime of the newest sitetwin schedule in the model.
+
+    The twin counts hours from the plan start; this turns them into the datetimes that
+    ``mark_as_built`` records (``schedule_start(m) + timedelta(hours=h)``).
+    """
+    model = open_model(model_path)
+    ours = [
+        ws
+        for ws in model.by_type("IfcWorkSchedule")
+        if getattr(ws, "Purpose", None) == SITETWIN_PURPOSE and isinstance(ws.StartTime, str)
+    ]
+    if not ours:
+        return None
+    return parse_datetime(max(ours, key=lambda ws: ws.id()).StartTime)
 
 
 def element_states(model_path: str | Path) -> dict[str, str]:

@@ -223,13 +223,20 @@ def footprints_cmd(
 
 
 @ifc_app.command("validate")
-def validate_cmd(model: Annotated[Path, typer.Argument(help="IFC model.")]) -> None:
+def validate_cmd(
+    model: Annotated[Path, typer.Argument(help="IFC model.")], as_json: JsonOpt = False
+) -> None:
     """Check a model against its schema (ifcopenshell.validate); exit 1 if it is invalid."""
     _need_bim()
     from sitetwin.bim._ifc import open_model
     from sitetwin.bim.export import validation_errors
 
     errors = validation_errors(open_model(model))
+    if as_json:
+        out.print_json(json.dumps({"valid": not errors, "errors": errors}))
+        if errors:
+            raise typer.Exit(EXIT_INVALID)
+        return
     for line in errors:
         out.print(line, markup=False, soft_wrap=True)
     if errors:

@@ -143,7 +143,7 @@ def _time_control_2x3(task: Entity) -> Entity | None:
 
 
 def _duration(
-    task: Entity, props: dict[str, Any], template: Any, path: str, day_hours: float
+    task: Entity, props: dict[str, Any], template: Any, path: str, days: tuple[float, float]
 ) -> float:
     """Hours of a leaf task, from the most specific source there is."""
     if isinstance(props.get("DurationHours"), int | float):
@@ -152,7 +152,7 @@ def _duration(
     time = getattr(task, "TaskTime", None)
     try:
         if time is not None:  # IFC4: IfcTaskTime, ISO 8601 text
-            per_day = day_hours if time.DurationType != "WORKTIME" else 8.0
+            per_day = days[1] if time.DurationType == "WORKTIME" else days[0]
             if time.ScheduleDuration:
                 return parse_duration_hours(time.ScheduleDuration, per_day)
             if time.ScheduleStart and time.ScheduleFinish:
@@ -233,7 +233,7 @@ def _leaves(task: Entity) -> list[Entity]:
 
 
 def _read_schedule(
-    ws: Entity, path: str, mapping: Mapping | None, day_hours: float
+    ws: Entity, path: str, mapping: Mapping | None, days: tuple[float, float]
 ) -> tuple[dict[str, Task], dict[str, list[Entity]], dict[str, Entity]]:
     """Tasks, their products, and the IfcTask behind each id."""
     tasks = _schedule_tasks(ws)
@@ -272,7 +272,7 @@ def _read_schedule(
         props = pset(task, TASK_PSET)
         key = mapping.template_for(tid, task.Name) if mapping else None
         template = mapping.templates[key] if mapping and key else None
-        hours = _duration(task, props, template, path, day_hours)
+        hours = _duration(task, props, template, path, days)
         if _is_milestone(task) or hours == 0:
             milestones.add(tid)
             continue
@@ -418,13 +418,15 @@ def import_model(
     source: Source = "auto",
     schedule: str | None = None,
     day_hours: float = 24.0,
+    work_day_hours: float = 8.0,
 ) -> ImportResult:
     """Read an IFC model as a project.
 
     ``source="auto"`` uses the model's work schedule if it has one (``schedule`` picks one
     by name, Identification, GlobalId or ``#id``), else generates tasks from its elements
     with ``mapping``. ``fleet`` (robot counts per type) beats the mapping's, which beats the
-    counts stored on robot-type resources. ``day_hours`` is the length of ``P1D``.
+    counts stored on robot-type resources. ``P1D`` lasts ``day_hours``, or ``work_day_hours``
+    in a task time whose DurationType is WORKTIME.
     """
     p = str(path)
     rules = load_mapping(mapping) if isinstance(mapping, str | Path) else mapping
@@ -437,7 +439,7 @@ def import_model(
         types.update(rules.robot_types)
     ifc_tasks: dict[str, str] = {}
     if ws is not None:
-        tasks, entities, task_entities = _read_schedule(ws, p, rules, day_hours)
+        tasks, entities, task_entities = _read_schedule(ws, p, rules, (day_hours, work_day_hours))
         products = {tid: [e.GlobalId for e in es] for tid, es in entities.items()}
         elements = {e.GlobalId: e for es in entities.values() for e in es}
         ifc_tasks = {tid: e.GlobalId for tid, e in task_entities.items()}
