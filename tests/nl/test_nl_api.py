@@ -20,15 +20,24 @@ def test_all_names_exist() -> None:
         "Clarification",
         "Extracted",
         "Interpretation",
+        "LLM_BACKENDS",
+        "MAX_TEXT_CHARS",
+        "backend_names",
         "interpret",
+        "make_backend",
     ]
     for name in nl.__all__:
         assert hasattr(nl, name)
 
 
 def test_unknown_backend() -> None:
-    with pytest.raises(InputError, match="unknown backend 'gpt'"):
+    with pytest.raises(InputError, match=r"unknown backend 'gpt' .*hybrid"):
         interpret("painting takes 2 hours", case_study(), backend="gpt")
+
+
+def test_too_long_text_is_refused() -> None:
+    with pytest.raises(InputError, match=r"text: too long \(20016 characters"):
+        interpret("painting takes 2 hours. " * 834, case_study())
 
 
 def test_backends_plug_in(monkeypatch: pytest.MonkeyPatch) -> None:

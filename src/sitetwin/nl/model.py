@@ -50,6 +50,8 @@ class Interpretation(_Frozen):
     backend: str
     changes: list[Extracted] = []
     questions: list[Clarification] = []
+    notes: list[str] = []
+    """What the reader wants the user to know besides questions (e.g. a fallback taken)."""
 
     @property
     def change_list(self) -> list[Change]:

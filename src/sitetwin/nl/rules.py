@@ -26,15 +26,13 @@ from sitetwin.changes import (
     SetDuration,
     SetEarliestStart,
     ShiftStart,
-    apply_one,
-    describe,
 )
 from sitetwin.domain.models import Project
-from sitetwin.errors import InputError
+from sitetwin.nl.check import Draft, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention
-from sitetwin.nl.model import About, Clarification, Extracted, Interpretation
+from sitetwin.nl.model import About, Clarification, Interpretation
 from sitetwin.nl.text import normalise
 
 __all__ = ["interpret_rules"]
@@ -43,7 +41,6 @@ BASE_CONFIDENCE = 0.95
 WEAK_CUE = 0.85
 CARRIED = 0.85
 HEDGED = 0.85
-MIN_CONFIDENCE = 0.5
 
 _NEGATION = re.compile(r"\b(?:not|never|cannot|hardly|neither|nor)\b|n't\b|\bno\b(?!\s*,)")
 _HEDGE = re.compile(
@@ -101,13 +98,6 @@ _FAMILY = {
 
 
 @dataclass
-class _Draft:
-    change: Change
-    span: tuple[int, int]
-    confidence: float
-
-
-@dataclass
 class _ClauseView:
     clause: Clause
     tasks: list[TaskMention]
@@ -124,7 +114,7 @@ class _Reader:
     project: Project
     text: str = ""
     linker: Linker = field(init=False)
-    out: list[_Draft | Clarification] = field(default_factory=list)
+    out: list[Draft | Clarification] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.text = normalise(self.original)
@@ -154,7 +144,7 @@ class _Reader:
         )
 
     def emit(self, change: Change, span: tuple[int, int], confidence: float) -> None:
-        self.out.append(_Draft(change, span, round(max(0.0, min(1.0, confidence)), 3)))
+        self.out.append(Draft(change, span, round(max(0.0, min(1.0, confidence)), 3)))
 
     def quote(self, span: tuple[int, int]) -> str:
         return self.original[span[0] : span[1]]
@@ -547,81 +537,8 @@ class _Reader:
         delta = -n if cue.kind is Kind.ROBOT_DOWN else n
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
 
-    # -------------------------------------------------------------------------- check
-
     def result(self, backend: str) -> Interpretation:
-        changes: list[Extracted] = []
-        questions: list[Clarification] = []
-        running = self.project
-        for item in self.out:
-            if isinstance(item, Clarification):
-                questions.append(item)
-                continue
-            if _no_op(self.project, item.change):
-                continue
-            text = self.original[item.span[0] : item.span[1]]
-            if item.confidence < MIN_CONFIDENCE:
-                questions.append(
-                    Clarification(
-                        question=f"Did you mean: {describe(item.change, self.project)}?",
-                        span=item.span,
-                        text=text,
-                        candidates=[],
-                        about="confirm",
-                    )
-                )
-                continue
-            try:
-                new = apply_one(running, item.change)
-            except InputError as e:
-                said = describe(item.change, running)
-                reason = str(e).split(said, 1)[-1].lstrip(": ")
-                questions.append(
-                    Clarification(
-                        question=f"{said} cannot be applied ({reason}); what is meant?",
-                        span=item.span,
-                        text=text,
-                        candidates=[],
-                        about="invalid",
-                    )
-                )
-                continue
-            running = new
-            changes.append(
-                Extracted(change=item.change, span=item.span, text=text, confidence=item.confidence)
-            )
-        return Interpretation(
-            text=self.original, backend=backend, changes=changes, questions=questions
-        )
-
-
-def _no_op(project: Project, change: Change) -> bool:
-    """A change that states what the plan already assumes ("painting takes 1 hour")."""
-    tasks = project.tasks
-    match change:
-        case AddDependency(task=p, successor=s):
-            return p in tasks[s].after
-        case RemoveDependency(task=p, successor=s):
-            return p not in tasks[s].after
-        case SetDuration(task=t, hours=h):
-            return tasks[t].duration_hours == h and not tasks[t].duration_hours_by_type
-        case ShiftStart(hours=h):
-            return h == 0
-        case SetEarliestStart(task=t, hours=h):
-            return tasks[t].release_hours == h
-        case SetDeadline(task=t, hours=h):
-            return tasks[t].deadline_hours == h
-        case RobotCount(delta=d):
-            return d == 0
-        case AddConflict(tasks=pair):
-            return any(set(pair) == set(c) for c in project.conflicts)
-        case RemoveConflict(tasks=pair):
-            return not any(set(pair) == set(c) for c in project.conflicts)
-        case RobotDown(robot=r):
-            return r in project.robots_down
-        case RobotUp(robot=r):
-            return r not in project.robots_down
-    return False
+        return settle(self.original, self.project, backend, self.out)
 
 
 def interpret_rules(text: str, project: Project) -> Interpretation:
