@@ -20,27 +20,29 @@ Deviations from the paper, none of which changes an optimum:
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 
 from ortools.sat.python import cp_model
 
 from sitetwin.domain.models import Assignment, Plan, Project
 from sitetwin.errors import InputError, SolverError
-from sitetwin.solver.instance import Instance, _units_up, build_instance
+from sitetwin.solver.instance import Instance, build_instance, units_up
+from sitetwin.solver.objective import (
+    STATUS,
+    Clock,
+    IntegerObjective,
+    deviation,
+    make_result,
+    new_solver,
+    sorted_plan,
+)
 from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.result import ModelSize, Result, Status
-from sitetwin.solver.solve import _common_denominator
+from sitetwin.solver.solve import unstaffable
 
 __all__ = ["BigMModel", "replan_bigm", "solve_bigm"]
 
 LinearExpr = cp_model.LinearExpr
-
-_STATUS = {
-    cp_model.OPTIMAL: Status.OPTIMAL,
-    cp_model.FEASIBLE: Status.FEASIBLE,
-    cp_model.INFEASIBLE: Status.INFEASIBLE,
-}
 
 
 @dataclass
@@ -101,7 +103,7 @@ class BigMModel:
             tv = _TaskVars(m.new_int_var(0, h, f"ts[{tid}]"), m.new_int_var(0, h, f"te[{tid}]"))
             for r in self._candidates(tid):
                 rtype = self.robot_type[r]
-                tv.type_duration[rtype] = _units_up(task.duration_for({rtype}), unit)
+                tv.type_duration[rtype] = units_up(task.duration_for({rtype}), unit)
                 tv.x[r] = m.new_bool_var(f"x[{tid},{r}]")
                 tv.robot_start[r] = m.new_int_var(0, h, f"ts[{tid},{r}]")
                 tv.robot_end[r] = m.new_int_var(0, h, f"te[{tid},{r}]")
@@ -236,19 +238,9 @@ class BigMModel:
 
     def deviation(self) -> tuple[LinearExpr, LinearExpr]:
         """Delta x = sum_{T_+} sum_r |x_ir - 0x_ir|, Delta t = sum_{T_+} |dt^s| + |dt^e|."""
-        m = self.model
-        dx: list[cp_model.LinearExprT] = []
-        dt: list[cp_model.LinearExprT] = []
-        for tid, old in self.inst.previous.items():
-            tv = self.vars[tid]
-            for which, var, was in (("start", tv.start, old.start), ("end", tv.end, old.end)):
-                d = m.new_int_var(0, self.inst.horizon + abs(was), f"d{which}[{tid}]")
-                m.add(d >= var - was)
-                m.add(d >= was - var)
-                dt.append(d)
-            dx += [x for r, x in tv.x.items() if r not in old.robots]
-            dx += [1 - tv.x[r] if r in tv.x else 1 for r in old.robots]
-        return LinearExpr.sum(dx), LinearExpr.sum(dt)
+        times = {tid: (self.vars[tid].start, self.vars[tid].end) for tid in self.inst.previous}
+        chosen = {tid: self.vars[tid].x for tid in self.inst.previous}
+        return deviation(self.model, self.inst, times, chosen)
 
 
 def solve_bigm(
@@ -267,17 +259,15 @@ def solve_bigm(
             "the big-M reference model implements the paper's additive capabilities only",
             field="capability_mode",
         )
-    clock = time.monotonic()
+    clock = Clock(options.time_limit_s)
     inst = build_instance(project, options, previous=previous, at_hours=at_hours)
-    for tid, t in inst.tasks.items():
-        if not t.modes:
-            caps = ", ".join(sorted(project.tasks[tid].requires))
-            return Result(
-                status=Status.INFEASIBLE,
-                wall_s=time.monotonic() - clock,
-                size=ModelSize(variables=0, constraints=0),
-                message=f"no available robots can do {tid} (needs {caps})",
-            )
+    if missing := unstaffable(inst):
+        return Result(
+            status=Status.INFEASIBLE,
+            wall_s=clock.elapsed(),
+            size=ModelSize(variables=0, constraints=0),
+            message=missing,
+        )
     return _Solve(inst, clock).run()
 
 
@@ -289,26 +279,16 @@ def replan_bigm(
 
 
 class _Solve:
-    """Weights scaled to integers exactly as ``solver.solve`` does, so objectives compare."""
+    """Phases and read-out of the big-M model, with the pooled model's objective scaling."""
 
-    def __init__(self, inst: Instance, clock: float) -> None:
+    def __init__(self, inst: Instance, clock: Clock) -> None:
         self.inst = inst
         self.opt = inst.options
         self.clock = clock
-        w = self.opt.weights
-        coefs = [w.makespan, w.sum_end, w.team_size, w.assignment_change, w.time_change]
-        self.scale = _common_denominator(coefs)
-        self.w = [int(c * self.scale) for c in coefs]
-
-    def _left(self) -> float:
-        return max(self.opt.time_limit_s - (time.monotonic() - self.clock), 0.05)
+        self.objective = IntegerObjective(self.opt)
 
     def _solve(self, bm: BigMModel) -> tuple[cp_model.CpSolver, cp_model.CpSolverStatus]:
-        s = cp_model.CpSolver()
-        s.parameters.max_time_in_seconds = self._left()
-        s.parameters.num_workers = self.opt.workers
-        s.parameters.random_seed = self.opt.seed
-        s.parameters.log_search_progress = self.opt.log
+        s = new_solver(self.opt, self.clock.left())
         status = s.solve(bm.model)
         if status == cp_model.MODEL_INVALID:
             raise SolverError(f"internal: invalid big-M model: {bm.model.validate()}")
@@ -322,7 +302,7 @@ class _Solve:
             first.model.minimize(first.makespan)
             self._hint_previous(first)
             s1, st1 = self._solve(first)
-            if st1 not in _STATUS or st1 == cp_model.INFEASIBLE:
+            if st1 not in STATUS or st1 == cp_model.INFEASIBLE:
                 return self._no_plan(first, st1)
             lex_proven = st1 == cp_model.OPTIMAL
             makespan_cap = int(s1.value(first.makespan))
@@ -332,18 +312,21 @@ class _Solve:
         bm.model.minimize(self._objective(bm))
         self._hint_previous(bm)
         s, st = self._solve(bm)
-        if st not in _STATUS or st == cp_model.INFEASIBLE:
+        if st not in STATUS or st == cp_model.INFEASIBLE:
             return self._no_plan(bm, st)
         status = Status.OPTIMAL if st == cp_model.OPTIMAL and lex_proven else Status.FEASIBLE
         return self._finish(bm, s, status)
 
     def _objective(self, bm: BigMModel) -> LinearExpr:
         """C_m makespan + C_s sum(end) + C_r sum(x) [+ C_x dx + C_t dt], in units x scale."""
-        wm, ws, wr, wx, wt = self.w
-        u = self.opt.units_per_hour
         dx, dt = bm.deviation()
-        terms = [bm.sum_end(), bm.team_size(), dx, dt, bm.makespan]
-        return LinearExpr.weighted_sum(terms, [ws, wr * u, wx * u, wt, wm])
+        return self.objective.expression(
+            makespan=bm.makespan,
+            sum_end=bm.sum_end(),
+            team_size=bm.team_size(),
+            robot_changes=dx,
+            time_changes=dt,
+        )
 
     def _hint_previous(self, bm: BigMModel) -> None:
         """The old plan as a starting point for a replan: its starts and robots."""
@@ -364,43 +347,21 @@ class _Solve:
             start, end = int(s.value(tv.start)), int(s.value(tv.end))
             types = {bm.robot_type[r] for r in team}
             task = inst.project.tasks[tid]
-            expected = start + _units_up(task.duration_for(types), inst.options.time_unit_hours)
+            expected = start + units_up(task.duration_for(types), inst.options.time_unit_hours)
             if end != expected:
                 raise SolverError(
                     f"internal: big-M end of {tid} is {end}, its team {team} implies {expected}"
                 )
             rows.append(Assignment(id=tid, start_hours=h(start), end_hours=h(end), robots=team))
-        rows += [
-            Assignment(id=f.id, start_hours=h(f.start), end_hours=h(f.end), robots=list(f.robots))
-            for f in inst.frozen.values()
-        ]
-        order = {tid: k for k, tid in enumerate(inst.project.tasks)}
-        plan = Plan(tasks=sorted(rows, key=lambda a: (a.start_hours, order[a.id])))
-        norm = self.scale * self.opt.units_per_hour
-        values = (s.objective_value / norm, s.best_objective_bound / norm)
-        return self._result(bm, status, plan, values, "")
+        values = (
+            self.objective.hours(s.objective_value),
+            self.objective.hours(s.best_objective_bound),
+        )
+        return make_result(bm.model, self.clock, status, sorted_plan(inst, rows), values)
 
     def _no_plan(self, bm: BigMModel, status: cp_model.CpSolverStatus) -> Result:
         if status == cp_model.INFEASIBLE:
             msg = "the windows, precedences, conflicts, started work and fleet leave no plan"
-            return self._result(bm, Status.INFEASIBLE, None, None, msg)
-        return self._result(bm, Status.UNKNOWN, None, None, "no plan found in the time limit")
-
-    def _result(
-        self,
-        bm: BigMModel,
-        status: Status,
-        plan: Plan | None,
-        values: tuple[float, float] | None,
-        message: str,
-    ) -> Result:
-        proto = bm.model.proto
-        return Result(
-            status=status,
-            plan=plan,
-            objective=values[0] if values else None,
-            bound=values[1] if values else None,
-            wall_s=time.monotonic() - self.clock,
-            size=ModelSize(variables=len(proto.variables), constraints=len(proto.constraints)),
-            message=message,
-        )
+            return make_result(bm.model, self.clock, Status.INFEASIBLE, message=msg)
+        msg = "no plan found in the time limit"
+        return make_result(bm.model, self.clock, Status.UNKNOWN, message=msg)

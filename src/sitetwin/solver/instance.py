@@ -86,7 +86,7 @@ class Instance:
         return units * self.options.time_unit_hours
 
 
-def _units_up(hours: float, unit: float) -> int:
+def units_up(hours: float, unit: float) -> int:
     return math.ceil(hours / unit - 1e-9)
 
 
@@ -229,7 +229,7 @@ def build_instance(
             coverable = team_covers(task.requires, capacity, caps, project.capability_mode)
             modes: tuple[Mode, ...] = ()
             if coverable:
-                modes = (Mode((), _units_up(task.duration_hours, unit)),)
+                modes = (Mode((), units_up(task.duration_hours, unit)),)
         else:
             teams = minimal_teams(task, project, capacity)
             w = options.weights
@@ -238,7 +238,7 @@ def build_instance(
             modes = tuple(
                 Mode(
                     team=tuple(sorted(team.items())),
-                    duration=_units_up(task.duration_for(set(team)), unit),
+                    duration=units_up(task.duration_for(set(team)), unit),
                 )
                 for team in teams
             )
@@ -253,7 +253,7 @@ def build_instance(
         tasks[tid] = TaskData(
             id=tid,
             modes=modes,
-            release=max(_units_up(task.release_hours, unit), at),
+            release=max(units_up(task.release_hours, unit), at),
             deadline=deadline,
             after=tuple(task.after),
         )

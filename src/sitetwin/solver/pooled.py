@@ -13,7 +13,8 @@ from itertools import pairwise
 from ortools.sat.python import cp_model
 
 from sitetwin.solver.bounds import conflict_cliques, end_sum_bounds
-from sitetwin.solver.instance import Instance, Mode, TaskData
+from sitetwin.solver.instance import Instance, Mode
+from sitetwin.solver.objective import deviation
 from sitetwin.solver.symmetry import identical_copies
 
 __all__ = ["PooledModel"]
@@ -285,20 +286,8 @@ class PooledModel:
 
     def deviation(self) -> tuple[LinearExpr, LinearExpr]:
         """Paper's replanning penalty: (robot assignment changes, sum |d start| + |d end|)."""
-        m = self.model
-        dx: list[cp_model.LinearExprT] = []
-        dt: list[cp_model.LinearExprT] = []
-        for tid, old in self.inst.previous.items():
-            tv = self.vars[tid]
-            for which, var, was in (("start", tv.start, old.start), ("end", tv.end, old.end)):
-                d = m.new_int_var(0, self.inst.horizon + abs(was), f"d{which}[{tid}]")
-                m.add(d >= var - was)
-                m.add(d >= was - var)
-                dt.append(d)
-            chosen = {r: y for (t, r), y in self.robot_choice.items() if t == tid}
-            dx += [y for r, y in chosen.items() if r not in old.robots]
-            dx += [1 - chosen[r] if r in chosen else 1 for r in old.robots]
-        return cp_model.LinearExpr.sum(dx), cp_model.LinearExpr.sum(dt)
-
-    def task(self, tid: str) -> TaskData:
-        return self.inst.tasks[tid]
+        chosen: dict[str, dict[str, cp_model.IntVar]] = {}
+        for (tid, r), y in self.robot_choice.items():
+            chosen.setdefault(tid, {})[r] = y
+        times = {tid: (self.vars[tid].start, self.vars[tid].end) for tid in self.inst.previous}
+        return deviation(self.model, self.inst, times, chosen)

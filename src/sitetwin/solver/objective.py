@@ -1,0 +1,161 @@
+"""What both encodings share: the integer objective, the replanning penalty, the CP-SAT setup.
+
+Pooled and big-M models build their own variables but must minimise exactly the same
+number, or the benchmark's "same optimum" comparison means nothing.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from fractions import Fraction
+from math import lcm
+
+from ortools.sat.python import cp_model
+
+from sitetwin.domain.models import Assignment, Plan
+from sitetwin.solver.instance import Instance
+from sitetwin.solver.options import SolveOptions
+from sitetwin.solver.result import ModelSize, Result, Status
+
+__all__ = [
+    "STATUS",
+    "Clock",
+    "IntegerObjective",
+    "deviation",
+    "make_result",
+    "new_solver",
+    "sorted_plan",
+]
+
+STATUS = {
+    cp_model.OPTIMAL: Status.OPTIMAL,
+    cp_model.FEASIBLE: Status.FEASIBLE,
+    cp_model.INFEASIBLE: Status.INFEASIBLE,
+}
+
+
+class IntegerObjective:
+    """``C_m M + C_s sum(end) + C_r sum(team) + C_x dx + C_t dt`` with integral coefficients.
+
+    Times are in model units and weights are per hour, so team and robot-change terms are
+    multiplied by units per hour; all weights by the smallest scale that makes them whole.
+    """
+
+    def __init__(self, options: SolveOptions) -> None:
+        w = options.weights
+        coefs = [w.makespan, w.sum_end, w.team_size, w.assignment_change, w.time_change]
+        self.scale = lcm(*(Fraction(str(c)).limit_denominator(10**6).denominator for c in coefs))
+        self.makespan, self.sum_end, self.team, self.change, self.shift = (
+            int(c * self.scale) for c in coefs
+        )
+        self.per_hour = options.units_per_hour
+
+    def expression(
+        self,
+        *,
+        makespan: cp_model.LinearExprT,
+        sum_end: cp_model.LinearExprT,
+        team_size: cp_model.LinearExprT,
+        robot_changes: cp_model.LinearExprT,
+        time_changes: cp_model.LinearExprT,
+        with_makespan: bool = True,
+    ) -> cp_model.LinearExpr:
+        u = self.per_hour
+        return cp_model.LinearExpr.weighted_sum(
+            [sum_end, team_size, robot_changes, time_changes, makespan],
+            [self.sum_end, self.team * u, self.change * u, self.shift,
+             self.makespan if with_makespan else 0],
+        )  # fmt: skip
+
+    def hours(self, value: float) -> float:
+        """An objective value of the model, in the paper's hour-based units."""
+        return value / (self.scale * self.per_hour)
+
+
+def deviation(
+    model: cp_model.CpModel,
+    inst: Instance,
+    times: Mapping[str, tuple[cp_model.LinearExprT, cp_model.LinearExprT]],
+    chosen: Mapping[str, Mapping[str, cp_model.LinearExprT]],
+) -> tuple[cp_model.LinearExpr, cp_model.LinearExpr]:
+    """The paper's replanning penalty over tasks that may still move.
+
+    ``dx = sum_i sum_r |x_ir - x0_ir|`` from the robot choice literals ``chosen[task][robot]``
+    (an old robot that can no longer be chosen counts as changed), and
+    ``dt = sum_i |start - start0| + |end - end0|`` from ``times[task] = (start, end)``.
+    """
+    dx: list[cp_model.LinearExprT] = []
+    dt: list[cp_model.LinearExprT] = []
+    for tid, old in inst.previous.items():
+        start, end = times[tid]
+        for which, var, was in (("start", start, old.start), ("end", end, old.end)):
+            d = model.new_int_var(0, inst.horizon + abs(was), f"d{which}[{tid}]")
+            model.add(d >= var - was)
+            model.add(d >= was - var)
+            dt.append(d)
+        picks = chosen.get(tid, {})
+        dx += [y for r, y in picks.items() if r not in old.robots]
+        dx += [1 - picks[r] if r in picks else 1 for r in old.robots]
+    return cp_model.LinearExpr.sum(dx), cp_model.LinearExpr.sum(dt)
+
+
+class Clock:
+    """Time left of the solve's budget, shared by its phases."""
+
+    def __init__(self, limit_s: float) -> None:
+        self.limit_s = limit_s
+        self.started = time.monotonic()
+
+    def left(self) -> float:
+        return max(self.limit_s - self.elapsed(), 0.05)
+
+    def elapsed(self) -> float:
+        return time.monotonic() - self.started
+
+
+def new_solver(options: SolveOptions, time_limit: float) -> cp_model.CpSolver:
+    """A CP-SAT solver with the options' limits, workers and seed."""
+    s = cp_model.CpSolver()
+    s.parameters.max_time_in_seconds = time_limit
+    s.parameters.num_workers = options.workers
+    s.parameters.random_seed = options.seed
+    s.parameters.log_search_progress = options.log
+    if options.workers == 2:
+        # Measured on the paper families: the optimum is usually found at once (hint, first
+        # solution); what takes time is the proof. Two complete tree searches prove 5-10x
+        # faster than CP-SAT's 2-worker default of one search plus LNS.
+        s.parameters.subsolvers.extend(["default_lp", "pseudo_costs"])
+        s.parameters.num_full_subsolvers = 2
+    return s
+
+
+def sorted_plan(inst: Instance, rows: Sequence[Assignment]) -> Plan:
+    """A plan with the frozen tasks added, ordered by start time, then project order."""
+    h = inst.to_hours
+    frozen = [
+        Assignment(id=f.id, start_hours=h(f.start), end_hours=h(f.end), robots=list(f.robots))
+        for f in inst.frozen.values()
+    ]
+    order = {tid: k for k, tid in enumerate(inst.project.tasks)}
+    return Plan(tasks=sorted([*rows, *frozen], key=lambda a: (a.start_hours, order[a.id])))
+
+
+def make_result(
+    model: cp_model.CpModel,
+    clock: Clock,
+    status: Status,
+    plan: Plan | None = None,
+    values: tuple[float, float] | None = None,
+    message: str = "",
+) -> Result:
+    proto = model.proto
+    return Result(
+        status=status,
+        plan=plan,
+        objective=values[0] if values else None,
+        bound=values[1] if values else None,
+        wall_s=clock.elapsed(),
+        size=ModelSize(variables=len(proto.variables), constraints=len(proto.constraints)),
+        message=message,
+    )
