@@ -119,6 +119,14 @@ def test_replay_is_idempotent_and_revisions_count(solved: Solved, schedule: Path
     assert schedule.read_bytes() == before
     later = mark_as_built(schedule, "T1", a.robots, _at(a.start_hours), _at(a.end_hours + 0.1))
     assert (later.revision, later.changed) == (3, True)
+    other = mark_as_built(schedule, "T1", ["R1-2"], _at(a.start_hours), _at(a.end_hours + 0.1))
+    assert (other.revision, other.changed) == (4, True)
+    # replaying an older event of the same element after a newer one is still a no-op
+    t2, t3 = solved.plan.by_id["T2"], solved.plan.by_id["T3"]
+    mark_as_built(schedule, "T2", t2.robots, _at(t2.start_hours), _at(t2.end_hours))
+    mark_as_built(schedule, "T3", t3.robots, _at(t3.start_hours), _at(t3.end_hours))
+    replay = mark_as_built(schedule, "T2", t2.robots, _at(t2.start_hours), _at(t2.end_hours))
+    assert (replay.revision, replay.changed) == (6, False)
 
 
 def test_expected_revision_guards_the_write(solved: Solved, schedule: Path) -> None:

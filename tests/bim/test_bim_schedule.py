@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from bimtest import TEMPLATES_YAML, ifc2x3_model, ifc4_schedule
+from bimtest import TEMPLATES_YAML, by_identification, ifc2x3_model, ifc4_schedule
+from conftest import Solved
 
-from sitetwin.bim._ifc import format_duration, parse_duration_hours
+from sitetwin.bim._ifc import format_duration, ifcopenshell, parse_duration_hours, set_pset
 from sitetwin.bim.errors import (
     IfcFileError,
     ScheduleCycleError,
@@ -143,3 +144,16 @@ def test_iso_duration_errors_and_format() -> None:
             parse_duration_hours(bad)
     assert parse_duration_hours("P1D", day_hours=8) == 8
     assert [format_duration(h) for h in (0.25, 1.5, 26, 0)] == ["PT15M", "PT1H30M", "PT26H", "PT0S"]
+
+
+def test_bad_task_property_is_named(solved: Solved, tmp_path: Path) -> None:
+    model = ifcopenshell.open(str(solved.schedule))
+    task = by_identification(model, "T8")
+    set_pset(model, task, "Pset_SiteTwinTask", {"Requires": "high_payload=lots"})
+    path = tmp_path / "edited.ifc"
+    model.write(str(path))
+    with pytest.raises(ScheduleError) as info:
+        import_model(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: #{task.id()} IfcTask 'T8': Pset_SiteTwinTask.Requires")
+    assert "'high_payload=lots'" in message

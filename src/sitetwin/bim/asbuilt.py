@@ -1,12 +1,13 @@
 """As-built write-back: the twin reports a task done, the model records it.
 
-``mark_as_built`` sets the IfcTask's Status and its IfcTaskTime ActualStart / ActualFinish /
-ActualDuration / Completion, and on each product of the task ``Pset_SiteTwinStatus``: State
-(``as-built`` once every task of that product in the schedule is completed, ``in progress``
-before), Robot, Time and Task. Every write bumps ``Pset_SiteTwinModel.Revision`` on the
-IfcProject and replaces the file in one rename under a lock, so a concurrent reader (the
-download route: ``current_model``) always gets a whole model of one revision. Writing the same
-facts again changes nothing (the twin may replay its event log).
+``mark_as_built`` sets the IfcTask's Status, its IfcTaskTime ActualStart / ActualFinish /
+ActualDuration / Completion and ``Pset_SiteTwinTask.ActualRobots``; on each product of the
+task it sets ``Pset_SiteTwinStatus``: State (``as-built`` once every task of that product in
+the schedule is completed, ``in progress`` before), Robot, Time and Task. Every write bumps
+``Pset_SiteTwinModel.Revision`` on the IfcProject and replaces the file in one rename under a
+lock, so a concurrent reader (the download route: ``current_model``) always gets a whole
+model of one revision. Writing the same facts again changes nothing (the twin may replay its
+event log).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from pydantic import BaseModel, ConfigDict
 
 from sitetwin.bim._files import atomic_write, locked, sha256_bytes
 from sitetwin.bim._ifc import (
+    TASK_PSET,
     Entity,
     describe,
     format_datetime,
@@ -172,14 +174,11 @@ def _write(
         team = ", ".join(robots)
         when = format_datetime(actual_finish or actual_start)
         products = _products(task)
+        # The task's own record decides: products were written with it (replays are no-ops).
         same = (
             task.Status == status
             and all(getattr(time, k) == v for k, v in wanted.items())
-            and all(
-                ifcopenshell.util.element.get_pset(p, STATUS_PSET, "Task") == task_id
-                and ifcopenshell.util.element.get_pset(p, STATUS_PSET, "Robot") == team
-                for p in products
-            )
+            and ifcopenshell.util.element.get_pset(task, TASK_PSET, "ActualRobots") == team
         )
         if same:
             return WriteBack(
@@ -191,6 +190,7 @@ def _write(
         task.Status = status
         for attr, value in wanted.items():
             setattr(time, attr, value)
+        set_pset(model, task, TASK_PSET, {"ActualRobots": team})
         states: dict[str, str] = {}
         for product in products:
             state = _product_state(product, ws)

@@ -10,11 +10,12 @@ or from the mapping file. IFC2X3 (TaskId, IfcScheduleTimeControl) is read as wel
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from collections.abc import Mapping as MappingABC
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from sitetwin.bim._files import sha256_file
 from sitetwin.bim._ifc import (
@@ -49,6 +50,7 @@ SITETWIN_PURPOSE = "sitetwin plan"
 """IfcWorkSchedule.Purpose of the schedules sitetwin exports (how write-back finds them)."""
 
 Source = Literal["auto", "schedule", "elements"]
+T = TypeVar("T")
 
 
 class ImportResult(BaseModel):
@@ -77,6 +79,23 @@ def parse_amounts(text: str) -> dict[str, int]:
 def format_amounts(amounts: MappingABC[str, int | float]) -> str:
     """The inverse of ``parse_amounts`` (amount 1 left implicit)."""
     return ", ".join(k if v == 1 else f"{k}={v:g}" for k, v in amounts.items())
+
+
+def _parsed(
+    entity: Entity,
+    pset_name: str,
+    prop: str,
+    parse: Callable[[str], T],
+    props: dict[str, Any],
+    path: str,
+) -> T:
+    """A property parsed, or a ``ScheduleError`` naming entity, property set and property."""
+    try:
+        return parse(props[prop])
+    except ValueError as e:
+        raise ScheduleError(
+            f"{describe(entity)}: {pset_name}.{prop} {props[prop]!r}: {e}", path=path
+        ) from None
 
 
 def _parse_numbers(text: str) -> dict[str, float]:
@@ -279,7 +298,7 @@ def _read_schedule(
         if hours < 0:
             raise ScheduleError(f"{describe(task)}: negative duration", path=path)
         if isinstance(props.get("Requires"), str):
-            requires = parse_amounts(props["Requires"])
+            requires = _parsed(task, TASK_PSET, "Requires", parse_amounts, props, path)
         elif template is not None:
             requires = dict(template.requires)
         else:
@@ -289,7 +308,7 @@ def _read_schedule(
                 path=path,
             )
         by_type = (
-            _parse_numbers(props["DurationByType"])
+            _parsed(task, TASK_PSET, "DurationByType", _parse_numbers, props, path)
             if isinstance(props.get("DurationByType"), str)
             else dict(template.duration_hours_by_type if template else {})
         )
@@ -310,7 +329,12 @@ def _read_schedule(
         fields["template"] = template_id
         if template and template.aliases:
             fields["aliases"] = list(template.aliases)
-        out[tid] = Task.model_validate(fields)
+        try:
+            out[tid] = Task.model_validate(fields)
+        except ValidationError as e:
+            first = e.errors()[0]
+            where = ".".join(map(str, first["loc"]))
+            raise ScheduleError(f"{describe(task)}: {where}: {first['msg']}", path=path) from None
         products[tid] = _products(task)
         for parent in _ancestors(task):
             products[tid] += [p for p in _products(parent) if p not in products[tid]]
@@ -352,7 +376,7 @@ def _bridge_milestones(
     return {tid: task.model_copy(update={"after": real_preds(tid)}) for tid, task in tasks.items()}
 
 
-def _robot_types(model: Entity) -> tuple[dict[str, RobotType], dict[str, int]]:
+def _robot_types(model: Entity, path: str) -> tuple[dict[str, RobotType], dict[str, int]]:
     """Robot types (and counts) from equipment resources carrying ``Pset_SiteTwinRobotType``."""
     types: dict[str, RobotType] = {}
     counts: dict[str, int] = {}
@@ -364,7 +388,9 @@ def _robot_types(model: Entity) -> tuple[dict[str, RobotType], dict[str, int]]:
         types[rid] = RobotType(
             name=resource.Name or "",
             description=resource.Description or "",
-            capabilities=parse_amounts(props["Capabilities"]),
+            capabilities=_parsed(
+                resource, ROBOT_TYPE_PSET, "Capabilities", parse_amounts, props, path
+            ),
         )
         if isinstance(props.get("Count"), int):
             counts[rid] = props["Count"]
@@ -401,6 +427,10 @@ def _project(
         raise FileFormatError(
             str(e.args[0]).removeprefix(f"{e.field}: "), path=path, field=e.field
         ) from None
+    except ValidationError as e:
+        first = e.errors()[0]
+        field = ".".join(map(str, first["loc"])) or None
+        raise FileFormatError(first["msg"], path=path, field=field) from None
 
 
 def _element_cycle(generated: Generated, path: str) -> None:
@@ -434,7 +464,7 @@ def import_model(
     ws = _pick_schedule(model, p, schedule) if source != "elements" else None
     if source == "schedule" and ws is None:
         raise ScheduleError("no IfcWorkSchedule with tasks", path=p)
-    types, counts = _robot_types(model)
+    types, counts = _robot_types(model, p)
     if rules is not None:
         types.update(rules.robot_types)
     ifc_tasks: dict[str, str] = {}
