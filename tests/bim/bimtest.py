@@ -10,10 +10,14 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
 from sitetwin.bim._ifc import ifcopenshell
+from sitetwin.bim.importer import ImportResult
+from sitetwin.domain.models import Plan
 
 ROOT = Path(__file__).parents[2]
 EXAMPLES = ROOT / "examples"
@@ -24,6 +28,21 @@ SCRIPT = ROOT / "scripts" / "make_demo_building.py"
 SITETWIN = Path(sys.executable).parent / "sitetwin"
 
 Entity = Any
+
+START = datetime(2025, 1, 6, 8, 0)
+"""Plan hour 0 of the exported schedules."""
+CREATED = datetime(2025, 1, 6, 7, 0)
+
+
+@dataclass(frozen=True)
+class Solved:
+    """The demo building imported, solved and exported (the ``solved`` fixture)."""
+
+    imported: ImportResult
+    plan: Plan
+    schedule: Path
+    """The plan exported into a copy of the demo building (do not modify: copy it)."""
+
 
 TEMPLATES_YAML = """
 robot_types:

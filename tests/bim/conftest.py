@@ -2,28 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from datetime import datetime
-from pathlib import Path
-
 import pytest
-from bimtest import DEMO, MAPPING
+from bimtest import CREATED, DEMO, MAPPING, START, Solved
 
 from sitetwin.bim.export import write_schedule
 from sitetwin.bim.importer import ImportResult, import_model
-from sitetwin.domain.models import Plan
 from sitetwin.solver import SolveOptions, Status, solve
-
-START = datetime(2025, 1, 6, 8, 0)
-CREATED = datetime(2025, 1, 6, 7, 0)
-
-
-@dataclass(frozen=True)
-class Solved:
-    imported: ImportResult
-    plan: Plan
-    schedule: Path
-    """The plan exported into a copy of the demo building (do not modify: copy it)."""
 
 
 @pytest.fixture(scope="session")

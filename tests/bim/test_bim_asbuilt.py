@@ -8,8 +8,7 @@ from datetime import datetime, timedelta
 from pathlib import Path
 
 import pytest
-from bimtest import by_identification, ifc2x3_model, ifc4_schedule
-from conftest import START, Solved
+from bimtest import START, Solved, by_identification, ifc2x3_model, ifc4_schedule
 
 from sitetwin.bim._ifc import open_model, pset
 from sitetwin.bim.asbuilt import (

@@ -8,8 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from bimtest import DEMO, by_identification, ifc2x3_model
-from conftest import CREATED, START, Solved
+from bimtest import CREATED, DEMO, START, Solved, by_identification, ifc2x3_model
 
 from sitetwin.bim._ifc import ifcopenshell, open_model, pset
 from sitetwin.bim.errors import LinkError, PlanMismatchError, UnsupportedSchemaError

@@ -5,8 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from bimtest import TEMPLATES_YAML, by_identification, ifc2x3_model, ifc4_schedule
-from conftest import Solved
+from bimtest import TEMPLATES_YAML, Solved, by_identification, ifc2x3_model, ifc4_schedule
 
 from sitetwin.bim._ifc import format_duration, ifcopenshell, parse_duration_hours, set_pset
 from sitetwin.bim.errors import (
