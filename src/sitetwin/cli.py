@@ -22,6 +22,7 @@ from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
 from sitetwin.errors import SiteTwinError
+from sitetwin.nl.cli import nl_command
 from sitetwin.plan.check import check as check_plan
 from sitetwin.plan.gantt import svg_gantt, text_gantt
 from sitetwin.solver import Result, SolveOptions, Status, Weights, solve
@@ -40,6 +41,7 @@ app = typer.Typer(
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
 app.add_typer(bench_app, name="bench")
+app.command("nl")(nl_command)
 app.add_typer(ifc_app, name="ifc")
 
 ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]

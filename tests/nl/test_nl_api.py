@@ -23,6 +23,7 @@ def test_all_names_exist() -> None:
         "LLM_BACKENDS",
         "MAX_TEXT_CHARS",
         "backend_names",
+        "check_text",
         "interpret",
         "make_backend",
     ]

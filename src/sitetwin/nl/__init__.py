@@ -26,6 +26,7 @@ __all__ = [
     "Extracted",
     "Interpretation",
     "backend_names",
+    "check_text",
     "interpret",
     "make_backend",
 ]
@@ -45,8 +46,28 @@ def backend_names() -> list[str]:
     return [*BACKENDS, *(b for b in LLM_BACKENDS if b not in BACKENDS)]
 
 
+def check_text(text: str) -> None:
+    """Refuse what no backend should read (see ``MAX_TEXT_CHARS``)."""
+    if len(text) > MAX_TEXT_CHARS:
+        raise InputError(
+            f"too long ({len(text)} characters, at most {MAX_TEXT_CHARS})", field="text"
+        )
+
+
+def _checked(backend: Backend) -> Backend:
+    def read(text: str, project: Project) -> Interpretation:
+        check_text(text)
+        return backend(text, project)
+
+    return read
+
+
 def make_backend(name: str, **options: Any) -> Backend:
     """A ready backend; LLM ones check their settings (model, key) here, before any request."""
+    return _checked(_make(name, **options))
+
+
+def _make(name: str, **options: Any) -> Backend:
     if name in BACKENDS:
         if any(v is not None for v in options.values()):
             given = ", ".join(k for k, v in options.items() if v is not None)
@@ -72,8 +93,4 @@ def interpret(
     ``options`` are LLM settings (``model``, ``base_url``, ``api_key``, ``timeout_s``,
     ``prompt``, ...); the rules take none.
     """
-    if len(text) > MAX_TEXT_CHARS:
-        raise InputError(
-            f"too long ({len(text)} characters, at most {MAX_TEXT_CHARS})", field="text"
-        )
     return make_backend(backend, **options)(text, project)

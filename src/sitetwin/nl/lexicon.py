@@ -80,7 +80,8 @@ CAPABILITY_SYNONYMS: tuple[tuple[frozenset[str], tuple[str, ...]], ...] = tuple(
         ),
         (
             "cargo transport container",
-            "cargo,transport,transporting,carry,carrying,delivery,container,hauling,logistics",
+            "cargo,transport,transporting,carry material,carrying material,carries material,"
+            "delivery,container,hauling,logistics",
         ),
         ("iaq air", "iaq,air quality,indoor air,air sensor,air sensors,gas sensor"),
     )

@@ -1,0 +1,179 @@
+"""Cues about order: dependencies added or removed, tasks that may (not) overlap."""
+
+from __future__ import annotations
+
+from sitetwin.nl.cue_base import CANT, CON, DEP, MODAL, RUN, TOGETHER, Kind, Spec, pattern
+
+__all__ = ["ORDER_SPECS"]
+
+ORDER_SPECS: tuple[Spec, ...] = (
+    # --- dependencies. "X waits for Y": Y is the predecessor (pred_first=False)
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:(?:(?:has|have|had|needs?|will\s+(?:have|need)|is\s+going|ought)\s+to|must"
+            r"|should|will|to|can\s+only|now)\s+)?wait(?:s|ing)?\s+(?:for|until|till|on)\b"
+        ),
+    ),
+    Spec(
+        DEP,
+        pattern(r"\b(?:depends?|dependent|depending|relies|rely|reliant|contingent)\s+(?:up)?on\b"),
+    ),
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:must|should|has\s+to|have\s+to|needs?\s+to|can|may|will|shall|is\s+to|are\s+to)"
+            r"\s+(?:only\s+)?(?:be\s+)?(?:(?:start|started|begin|begun|happen|go|run|done"
+            r"|performed|take\s+place|carried\s+out|come|scheduled|proceed|placed|put|do)\s+)?"
+            r"(?:only\s+)?(?:after|once|following)\b"
+        ),
+    ),
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:must|should|has\s+to|have\s+to|needs?\s+to|can|may|will|shall)\s+(?:only\s+)?"
+            r"(?:start|begin|go\s+ahead|proceed)\s+(?:only\s+)?when\b"
+        ),
+    ),
+    Spec(
+        DEP,
+        pattern(
+            rf"\b{CANT}\s+(?:be\s+)?(?:(?!take|last|need)[a-z]+\s+){{1,2}}?"
+            r"(?:until|before|till|unless)\b"
+        ),
+    ),
+    Spec(DEP, pattern(r"\bonly\s+(?:after|once|when)\b")),
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:follows?|(?:is|are)\s+(?:now\s+)?(?:a\s+)?(?:successor|follow-?up)\s+(?:of|to))\b"
+        ),
+        weak=True,
+    ),
+    Spec(DEP, pattern(r"\bafter\b"), weak=True),
+    Spec(DEP, pattern(r"\b(?:before|prior\s+to|ahead\s+of)\b"), pred_first=True, weak=True),
+    Spec(
+        DEP,
+        pattern(
+            rf"\b{MODAL}\s+(?:be\s+)?(?:done|completed|complete|finished|finish|performed"
+            r"|carried\s+out|happen|go|come|take\s+place|start|started|begin|run|scheduled"
+            r"|installed|painted|drilled)\s+(?:first\s+)?(?:before|prior\s+to|ahead\s+of)\b"
+        ),
+        pred_first=True,
+    ),
+    Spec(DEP, pattern(r"\bfirst\b,?\s*(?:and\s+)?then\b"), pred_first=True),
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:is|are)\s+(?:now\s+)?(?:a\s+)?(?:prerequisite|predecessor|precondition"
+            r"|requirement)\s+(?:for|of|to)\b"
+        ),
+        pred_first=True,
+    ),
+    Spec(DEP, pattern(rf"\b{MODAL}\s+(?:be\s+)?followed\s+by\b"), pred_first=True),
+    Spec(DEP, pattern(r"\bfollowed\s+by\b"), pred_first=True, weak=True),
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:no\s+longer|doesn't|does\s+not|don't|do\s+not|won't|will\s+not|needn't"
+            r"|need\s+not|not|never)\s+(?:(?:have|need|has|needs)\s+to\s+)?(?:depend|depends"
+            r"|wait|waits|rely|relies)\s+(?:up)?(?:on|for|until)\b"
+        ),
+    ),
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:no\s+longer|not|isn't|is\s+not|aren't|are\s+not)\s+(?:dependent|contingent"
+            r"|waiting|reliant)\s+(?:up)?(?:on|for)\b"
+        ),
+    ),
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:can|may|could)\s+(?:now\s+|also\s+)?(?:start|begin|go\s+ahead|proceed|run"
+            r"|be\s+done|happen|take\s+place)\s+(?:before|without\s+waiting\s+for"
+            r"|independently\s+of|regardless\s+of|ahead\s+of)\b"
+        ),
+    ),
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(r"\b(?:is|are)\s+(?:now\s+)?(?:independent|decoupled)\s+(?:of|from)\b"),
+    ),
+    Spec(
+        Kind.DEP_REMOVE_PAIR,
+        pattern(
+            r"\b(?:dependency|dependence|precedence|link|relationship|relation|constraint"
+            r"|ordering)\s+between\b(?=[^;]*\b(?:removed|dropped|deleted|lifted|cancel+ed|gone"
+            r"|no\s+longer|not\s+needed|obsolete|scrapped)\b)"
+            r"|\b(?:are|is)\s+(?:now\s+)?independent(?:\s+(?:of|from)\s+(?:each\s+other"
+            r"|one\s+another))?\b(?!\s+(?:of|from))"
+        ),
+    ),
+    # --- conflicts: "X and Y can't run at the same time"
+    Spec(
+        CON,
+        pattern(
+            rf"\b(?:{CANT}|never|(?:aren't|are\s+not|isn't|is\s+not)\s+allowed\s+to)\s+"
+            rf"(?:be\s+)?(?:{RUN}\s+)?(?:{TOGETHER}|while|during|whilst)\b"
+        ),
+    ),
+    Spec(CON, pattern(rf"\b{CANT}\s+overlap\b")),
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:doesn't|does\s+not|don't|do\s+not|won't)\s+(?:want|allow|permit)\b[^;]{0,60}?"
+            rf"\bto\s+(?:be\s+)?(?:{RUN}\s+)?(?:{TOGETHER}|while)\b"
+        ),
+    ),
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:conflict|conflicts|conflicting|clash|clashes|clashing|interfere|interferes"
+            r"|collide|collides)\b(?:\s+with\b)?"
+        ),
+    ),
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:share|shares|sharing|need|needs|use|uses|require|requires|rely\s+on|relies\s+on)"
+            r"\s+(?:the\s+)?(?:same|one|a\s+single|only\s+one)\s+[a-z]+\b"
+        ),
+    ),
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:one\s+at\s+a\s+time|separately|sequentially|one\s+after\s+(?:the\s+)?other"
+            rf"|not\s+{TOGETHER})\b"
+        ),
+        weak=True,
+    ),
+    Spec(
+        Kind.CONFLICT_REMOVE,
+        pattern(
+            r"\b(?:can|may|could|(?:are|is)\s+(?:allowed|free|able)\s+to)\s+(?:now\s+|again\s+"
+            rf"|also\s+)?(?:be\s+)?(?:{RUN}\s+)?{TOGETHER}(?:\s+again)?\b"
+        ),
+    ),
+    Spec(
+        Kind.CONFLICT_REMOVE,
+        pattern(
+            r"\b(?:fine|ok|okay|alright|all\s+right|safe|possible)\s+(?:now\s+)?(?:for|that)\b"
+            rf"[^;]{{0,60}}?\b(?:to\s+)?(?:be\s+)?(?:{RUN}\s+)?{TOGETHER}\b"
+        ),
+    ),
+    Spec(
+        Kind.CONFLICT_REMOVE,
+        pattern(
+            r"\b(?:no\s+longer|don't|do\s+not|doesn't|does\s+not|won't|will\s+not)\s+"
+            r"(?:conflict|clash|interfere|collide)\b(?:\s+with\b)?"
+        ),
+    ),
+    Spec(
+        Kind.CONFLICT_REMOVE,
+        pattern(
+            r"\b(?:conflict|clash)\b[^;]{0,60}?\b(?:is|has\s+been|was|got)\s+(?:now\s+)?"
+            r"(?:resolved|removed|lifted|gone|over|cleared|dropped|fixed)\b"
+            r"|\b(?:remove|drop|delete|lift|cancel)\s+the\s+conflict\b"
+        ),
+    ),
+)

@@ -1,0 +1,69 @@
+"""Cues about robots: down, added, back, or a total left."""
+
+from __future__ import annotations
+
+from sitetwin.nl.cue_base import Kind, R, Spec, pattern
+
+__all__ = ["ROBOT_SPECS"]
+
+ROBOT_SPECS: tuple[Spec, ...] = (
+    # --- robots
+    Spec(
+        R,
+        pattern(
+            r"\b(?:(?<!slow\s)(?<!slowed\s)(?<!calm\s)(?<!put\s)(?<!set\s)(?<!sit\s)(?<!lay\s)"
+            r"(?<!laid\s)(?<!shut\s)(?<!upside\s)(?<!written\s)(?<!wrote\s)down|shut\s+down"
+            r"|out\s+of\s+(?:service|order|action|commission|power|battery|charge|juice)"
+            r"|broken(?:\s+down)?|broke(?:\s+down)?|breaks?\s+down|offline|inoperable|inoperative"
+            r"|unavailable|not\s+available|no\s+longer\s+available|damaged|malfunction(?:ing|ed|s)?"
+            r"|faulty|defective|stuck|failed|fails|died|dead|lost|missing"
+            r"|r[au]n\s+out\s+of\s+(?:power|battery|charge|juice)|not\s+charged|uncharged"
+            r"|(?:battery|batteries)\s+(?:is\s+|are\s+|went\s+|ran\s+)?(?:dead|flat|empty|drained)"
+            r"|(?:flat|dead|empty|drained)\s+batter(?:y|ies)"
+            r"|under\s+(?:maintenance|repair)"
+            r"|(?:in|out)\s+for\s+(?:repairs?|maintenance|service|servicing)"
+            r"|being\s+(?:repaired|serviced|fixed|maintained)"
+            r"|not\s+(?:working|functioning|operational|running|responding)"
+            r"|stopped\s+(?:working|responding)|(?:isn't|aren't)\s+(?:working|functioning|responding)"
+            r"|(?:was|were|has\s+been|have\s+been|got|is|are|being)\s+(?:removed|taken\s+away"
+            r"|taken\s+off\s+site|withdrawn|reassigned|sent\s+(?:away|back|elsewhere"
+            r"|to\s+another\s+site)|recalled|stolen|decommissioned)"
+            r"|(?:leaving|left|leave)\s+the\s+site|lose|losing|crashed|tipped\s+over|fell\s+over)\b"
+        ),
+    ),
+    Spec(
+        Kind.ROBOT_ADDED,
+        pattern(
+            r"\b(?:(?:has|have|had|was|were|got|is|are|been|be)\s+(?:been\s+|being\s+)?)?"
+            r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received)\b"
+            r"|\b(?:was|were|been|got|get|being|be)\s+delivered\b"
+        ),
+        strong=True,
+    ),
+    Spec(
+        Kind.ROBOT_ADDED,
+        pattern(
+            r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
+            r"|deployed|got|get|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
+            r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
+        ),
+    ),
+    Spec(
+        Kind.ROBOT_TOTAL,
+        pattern(
+            r"\b(?:(?:are|is|we're|we\s+are)\s+)?down\s+to\b"
+            r"|\bonly\b(?=\s+\S+(?:\s+\S+){0,4}?\s+(?:left|remaining|remain|remains|working"
+            r"|available|running)\b)"
+        ),
+    ),
+    Spec(
+        Kind.ROBOT_BACK,
+        pattern(
+            r"\b(?:back(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
+            r"|in\s+operation))?|repaired|fixed|working\s+again|running\s+again|up\s+again"
+            r"|online\s+again|operational(?:\s+again)?|recharged|charged\s+(?:again|up)"
+            r"|fully\s+charged|available\s+again|returned|restored|up\s+and\s+running"
+            r"|in\s+service\s+again)\b"
+        ),
+    ),
+)

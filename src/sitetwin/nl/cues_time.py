@@ -1,0 +1,257 @@
+"""Cues about time: durations, start shifts, earliest starts, deadlines, clock times."""
+
+from __future__ import annotations
+
+from sitetwin.nl.cue_base import CANT, DL, MODAL, D, E, Kind, S, Spec, pattern
+
+__all__ = ["TIME_SPECS"]
+
+TIME_SPECS: tuple[Spec, ...] = (
+    # --- durations: "takes 2 hours", "1.5 hours instead of 1", "the duration is now 2 h"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:take|takes|taking|took|taken|last|lasts|lasting|lasted|require|requires"
+            r"|required|requiring|need|needs|needed|needing)\s+(?:us\s+|them\s+|me\s+|him\s+"
+            r"|her\s+|you\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        D,
+        pattern(
+            r"\bduration\b[^;,]{0,60}?\b(?:is|be|becomes|become|to|now|at|was)\s+§H(?P<v>§D)"
+            r"(?!\s+(?:to|instead|rather))"
+        ),
+    ),
+    Spec(
+        D,
+        pattern(
+            r"\b(?:estimated|expected|planned|scheduled|budgeted|forecast)\s+(?:at|to\s+be|for)"
+            r"\s+§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        D,
+        pattern(
+            r"\b(?:is|are|will\s+be)\s+now\s+§H(?P<v>§D)"
+            r"(?!\s+(?:late|later|early|earlier|behind|ahead|delay))"
+        ),
+    ),
+    Spec(
+        D,
+        pattern(
+            r"(?P<v>§D)\s+(?:instead\s+of|rather\s+than)\b(?:\s+(?:the\s+)?(?:planned\s+"
+            r"|usual\s+|original\s+|scheduled\s+)?(?:§D|§N)\b(?:\s+(?:planned|scheduled))?)?"
+        ),
+    ),
+    Spec(D, pattern(r"\bfrom\s+(?:§D|§N)\s+to\s+(?P<v>§D)")),
+    # "the estimate ... has been revised to 2 hours", "its duration was raised to 90 minutes"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:revised|updated|changed|corrected|adjusted|increased|raised|extended|reduced"
+            r"|lowered|shortened|cut|re-?estimated|re-?planned|set)\s+(?:up\s+|down\s+)?"
+            r"(?:to|at)\s+§H(?P<v>§D)(?!\s+(?:from|into|after)\b)"
+        ),
+    ),
+    Spec(D, pattern(r"\bduration\s*(?::|=|-|of)\s*§H(?P<v>§D)")),
+    Spec(
+        D,
+        pattern(
+            r"\b(?:is|are|will\s+be|becomes|become)\s+(?:now\s+)?(?:an?\s+)?§H(?P<v>§D)\s+"
+            r"(?:job|task|operation|activity|effort)\b"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\b(?:take|takes|taking|took|last|lasts|run|runs|running)\s+(?:longer|over)\s+by"
+            r"\s+§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(r"\b(?:take|takes|taking|took|last|lasts)\s+(?:shorter|less)\s+by\s+§H(?P<v>§D)"),
+        sign=-1,
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\b(?:overrun|overruns|overrunning|run\s+over|runs\s+over)\s+(?:by\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(r"\badd(?:s|ed|ing)?\s+(?:an?\s+)?(?:extra\s+|additional\s+)?(?P<v>§D)\s+to\b"),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\b(?:save|saves|saved|saving|cut|cuts|shave|shaves)\s+(?P<v>§D)\s+(?:off|from)\b"
+        ),
+        sign=-1,
+    ),
+    Spec(
+        Kind.DURATION_FACTOR,
+        pattern(
+            r"\b(?:take|takes|taking|took|last|lasts|need|needs|require|requires|run|runs)\s+§H"
+            r"(?P<v>§F)"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_FACTOR,
+        pattern(
+            r"\b(?:duration|time)\s+(?:will\s+|has\s+|is\s+going\s+to\s+)?"
+            r"(?P<v>double|doubles|doubled|triple|triples|tripled|halve|halves|halved)\b"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_VAGUE,
+        pattern(
+            r"\b(?:take|takes|taking|took|last|lasts|need|needs|require|requires)\s+"
+            r"(?:a\s+(?:bit|little|lot)\s+|much\s+|even\s+|far\s+)?(?:longer|more\s+time"
+            r"|less\s+time|extra\s+time|additional\s+time|forever)\b"
+            r"|\b(?:slower|faster|quicker)\s+than\s+(?:planned|expected|usual|scheduled|estimated)\b"
+            r"|\boverrun(?:s|ning)?\b"
+        ),
+    ),
+    # --- start shifts: "an hour late", "delayed by 2 hours", "arrive in 150 minutes"
+    Spec(
+        S,
+        pattern(
+            r"(?P<v>§D)\s+(?:late|later|behind(?:\s+schedule)?|delay|delayed|overdue"
+            r"|after\s+(?:schedule|plan))\b"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed\s+back|set\s+back"
+            r"|held\s+up|held\s+back|put\s+back|deferred|behind(?:\s+schedule)?|slipped|slips"
+            r"|slip|moved\s+back|starts?\s+later|starting\s+later)\s+(?:by|for|of)\s+§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:arrive|arrives|arriving|arrival|come|comes|coming|be\s+(?:here|there"
+            r"|on\s+site|onsite|available|ready|back))\s+(?:in|within|after)\s+"
+            r"(?:the\s+next\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:from|before)\s+(?:start|starting|starts|beginning|begin)(?:\s+work)?\s+for\s+"
+            r"(?:the\s+next\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(
+            rf"\b(?:{CANT}|unable\s+to|isn't\s+able\s+to)\s+(?:be\s+)?(?:[a-z]+\s+)?(?:for|in)\s+"
+            r"(?:the\s+(?:next|first)\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(r"\bwait(?:s|ing)?\s+(?:for\s+)?(?:an\s+extra\s+|a\s+further\s+)?§H(?P<v>§D)"),
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:delay|delays|delayed|postpone|postpones|postponed|push|pushes|pushed|shift"
+            r"|shifts|shifted)\s+[a-z0-9' .-]{1,60}?\s+(?:back\s+|later\s+)?by\s+§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        S,
+        pattern(
+            r"(?P<v>§D)\s+(?:early|earlier|ahead(?:\s+of\s+schedule)?|sooner|in\s+advance"
+            r"|before\s+schedule)\b"
+        ),
+        sign=-1,
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:brought\s+forward|moved\s+(?:up|forward)|pulled\s+forward|advanced"
+            r"|ahead(?:\s+of\s+schedule)?|earlier|early|sooner)\s+by\s+§H(?P<v>§D)"
+        ),
+        sign=-1,
+    ),
+    Spec(
+        S,
+        pattern(
+            r"\b(?:bring|brings|pull|pulls|move|moves)\s+[a-z0-9' .-]{1,60}?\s+"
+            r"(?:forward|up|earlier)\s+by\s+§H(?P<v>§D)"
+        ),
+        sign=-1,
+    ),
+    Spec(
+        Kind.SHIFT_VAGUE,
+        pattern(
+            r"\b(?:is|are|was|were|will\s+be|running|arrives?|arriving|starts?|starting|begins?"
+            r"|got|gets?|be)\s+(?:a\s+(?:bit|little)\s+|slightly\s+|very\s+|quite\s+|now\s+"
+            r"|also\s+)?(?:late|delayed|behind(?:\s+schedule)?|postponed|held\s+up)\b"
+            r"(?!\s+(?:by|for)\b)"
+        ),
+    ),
+    # --- earliest start and deadlines, in hours from the start of the plan
+    Spec(
+        E,
+        pattern(
+            rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|arrive"
+            r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site)\s+)?"
+            r"(?:until|till|before)\s+§H(?P<v>§TD)"
+        ),
+    ),
+    Spec(
+        E,
+        pattern(
+            r"\b(?:start|starts|starting|begin|begins|beginning|arrive|arrives|arriving"
+            r"|available|delivered|ready)\s+(?:at|from|after|no\s+earlier\s+than|not\s+before)\s+"
+            r"(?P<v>§TP)"
+        ),
+    ),
+    Spec(
+        E,
+        pattern(
+            r"\b(?:pushed|moved|postponed|delayed|rescheduled|shifted|deferred|put\s+off)"
+            r"(?:\s+back)?\s+(?:to|until|till)\s+(?P<v>§TP)"
+        ),
+    ),
+    Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
+    Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
+    Spec(
+        DL,
+        pattern(
+            rf"\b{MODAL}\s+(?:be\s+)?(?:(?!delayed|postponed|pushed|late|moved|brought|held|set"
+            r"|started|start|begin|wait|take|last)[a-z0-9.'-]+\s+){0,6}?(?:by|within|before"
+            r"|no\s+later\s+than"
+            r"|in\s+under|inside)\s+§H(?P<v>§TD)"
+        ),
+    ),
+    Spec(DL, pattern(r"\bdeadline\b[^;]{0,60}?\b(?:is|of|at|to|by|be)\s+(?P<v>§TD)")),
+    Spec(DL, pattern(r"\bdue\s+(?:by|at|within|before)\s+(?P<v>§TD)")),
+    Spec(
+        DL,
+        pattern(
+            r"\b(?:finished|done|completed|complete|ready|finish|over)\s+(?:by|within"
+            r"|no\s+later\s+than)\s+(?P<v>§TD)"
+        ),
+        weak=True,
+    ),
+    Spec(
+        Kind.DEADLINE_LIFT,
+        pattern(
+            r"\b(?:no\s+longer\s+(?:has|have)\s+(?:a\s+)?deadline|no\s+longer\s+(?:needs?|has"
+            r"|have)\s+to\s+(?:be\s+)?(?:finish|finished|done|completed|ready)\s+by"
+            r"|deadline\s+(?:for\s+[a-z0-9' .-]{1,40}?\s+)?(?:(?:is|has\s+been|was|got)\s+)?"
+            r"(?:lifted|removed|dropped|cancel+ed|waived|gone|scrapped)"
+            r"|(?:has|have)\s+no\s+deadline|without\s+(?:a\s+)?deadline"
+            r"|(?:lift|remove|drop|cancel|scrap|waive)\s+the\s+deadline)\b"
+        ),
+    ),
+    Spec(Kind.CLOCK, pattern(r"\b(?:by|before|no\s+later\s+than|until|till|at|from)\s+(?P<v>§C)")),
+)

@@ -1,0 +1,272 @@
+"""Robot mentions: robot ids, type ids and names, and robots described by capability."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+
+from sitetwin.nl.lexicon import (
+    DETERMINERS,
+    PHRASE_END,
+    PREPOSITIONS,
+)
+from sitetwin.nl.link_index import LinkIndex, Word
+from sitetwin.nl.mentions import RobotMention
+from sitetwin.nl.numbers import COUNT, Count, parse_count
+from sitetwin.nl.text import Token, canon
+
+__all__ = ["RobotLinks"]
+
+_COUNT_BEFORE = re.compile(
+    r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
+    rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
+    r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
+    r"|fifth)\s+)?$"
+)
+
+
+class RobotLinks(LinkIndex):
+    """Finds the robots and robot types a stretch of text names."""
+
+    def robots(self, text: str, start: int, end: int) -> list[RobotMention]:
+        """Robot, robot type and described-robot mentions in ``text[start:end]``, in order."""
+        found: list[RobotMention] = []
+        taken: list[tuple[int, int]] = []
+
+        def free(s: int, e: int) -> bool:
+            return not any(a < e and s < b for a, b in taken)
+
+        for rid, rtype, pattern in self._robot_ids:
+            for m in pattern.finditer(text, start, end):
+                if free(m.start(), m.end()):
+                    s = self._swallow_noun_before(text, start, m.start())
+                    e = self._swallow_noun(text, m.end(), end)
+                    taken.append((s, e))
+                    found.append(RobotMention(s, e, rid, rtype, (rtype,), None, False, False, 1.0))
+        for rt, pattern in self._type_ids:
+            for m in pattern.finditer(text, start, end):
+                if free(m.start(), m.end()) and not text.startswith("-", m.end()):
+                    e = self._swallow_noun(text, m.end(), end)
+                    taken.append((m.start(), e))
+                    found.append(self._typed(text, start, m.start(), e, rt, 1.0, m.group()))
+        # Full names first ("heavy manipulator"), then robot nouns with the capabilities said
+        # around them ("a robot with a spray gun"), then names said without "robot" ("sprayer").
+        found.extend(self._named(text, start, end, self._words_in(text, start, end, taken), taken))
+        found.extend(self._described(text, start, self._words_in(text, start, end, taken), taken))
+        words = self._words_in(text, start, end, taken)
+        found.extend(self._named(text, start, end, words, taken, headless=True))
+        found.sort(key=lambda m: m.start)
+        return found
+
+    def _swallow_noun(self, text: str, pos: int, end: int) -> int:
+        """Extend an id mention over a following robot noun ("R2 robots")."""
+        m = re.match(r"\s+([a-z]+)", text[pos:end])
+        if m and canon(m.group(1)) in self._heads:
+            return pos + m.end()
+        return pos
+
+    def _swallow_noun_before(self, text: str, start: int, pos: int) -> int:
+        """Extend an id mention over a robot noun before it ("robot R3-1")."""
+        m = re.search(r"([a-z]+)\s+$", text[start:pos])
+        if m and canon(m.group(1)) in self._heads:
+            return start + m.start(1)
+        return pos
+
+    def _count(self, text: str, clause_start: int, s: int) -> tuple[Count | None, bool, int]:
+        """How many, whether on top, and where that is said: "*two more* cargo robots"."""
+        m = _COUNT_BEFORE.search(text[clause_start:s])
+        if not m:
+            return None, False, s
+        count = parse_count(m.group("count")) if m.group("count") else None
+        addition = bool(m.group("add") or m.group("more")) or bool(count and count.another)
+        if count is None and m.group("more"):
+            count = Count(1, another=True)
+        said = m.group("more") or m.group("count") or m.group("add")
+        return count, addition, clause_start + m.start() if said else s
+
+    def _typed(
+        self, text: str, cs: int, s: int, e: int, rt: str, conf: float, last: str
+    ) -> RobotMention:
+        count, addition, s = self._count(text, cs, s)
+        plural = last.endswith("s") and canon(last) != last
+        return RobotMention(s, e, None, rt, (rt,), count, addition, plural, conf)
+
+    def _named(
+        self,
+        text: str,
+        start: int,
+        end: int,
+        words: list[tuple[Token, Word | None]],
+        taken: list[tuple[int, int]],
+        headless: bool = False,
+    ) -> list[RobotMention]:
+        """Robot type names and aliases; the longest name wins, equal names stay open."""
+        out: list[RobotMention] = []
+        i = 0
+        while i < len(words):
+            hits: dict[str, float] = {}
+            longest = 0
+            for variant, rt in self._type_names:
+                if (variant[-1] in self._heads) == headless:
+                    continue
+                n = len(variant)
+                seq = [w for _, w in words[i : i + n]]
+                if n < longest or len(seq) < n:
+                    continue
+                if not all(
+                    w is not None and v in w.canons for v, w in zip(variant, seq, strict=True)
+                ):
+                    continue
+                if variant[-1] not in self._heads and any(
+                    c in self._task_vocab for w in seq if w is not None for c in w.canons
+                ):
+                    continue  # "plastering" is the task; "plastering robot" is the robot
+                if n > longest:
+                    hits, longest = {}, n
+                hits[rt] = min(w.score for w in seq if w is not None)
+            if not hits:
+                i += 1
+                continue
+            s, e = words[i][0].start, words[i + longest - 1][0].end
+            e = self._swallow_noun(text, e, end)
+            last = text[s:e].split()[-1]
+            if len(hits) == 1:
+                ((rt, score),) = hits.items()
+                mention = self._typed(text, start, s, e, rt, score, last)
+            else:
+                base = self._typed(text, start, s, e, next(iter(hits)), 0.0, last)
+                mention = RobotMention(
+                    s,
+                    e,
+                    None,
+                    None,
+                    tuple(sorted(hits)),
+                    base.count,
+                    base.addition,
+                    base.plural,
+                    0.0,
+                )
+            taken.append((s, e))
+            out.append(mention)
+            i += longest
+            while i < len(words) and words[i][0].start < e:
+                i += 1
+        return out
+
+    def _described(
+        self,
+        text: str,
+        start: int,
+        words: list[tuple[Token, Word | None]],
+        taken: list[tuple[int, int]],
+    ) -> list[RobotMention]:
+        """Bare robot nouns, narrowed by the capabilities said around them."""
+        out: list[RobotMention] = []
+        for i, (tok, w) in enumerate(words):
+            if w is None or any(a <= tok.start < b for a, b in taken):
+                continue
+            head = next((c for c in w.canons if c in self._heads), None)
+            if head is None or (head in self._task_vocab and head not in ("robot", "bot")):
+                continue
+            lo = i
+            while lo > 0 and i - lo < 4:
+                prev = words[lo - 1][0]
+                if prev.text in DETERMINERS or prev.text in PREPOSITIONS:
+                    break
+                if parse_count(prev.text) is not None or prev.text in (
+                    "more",
+                    "additional",
+                    "extra",
+                    "new",
+                    "spare",
+                    "further",
+                    "replacement",
+                ):
+                    break
+                if any(a <= prev.start < b for a, b in taken):
+                    break
+                lo -= 1
+            hi = i
+            while hi + 1 < len(words) and hi - i < 12:
+                nxt = words[hi + 1][0]
+                if nxt.text in PHRASE_END or any(a <= nxt.start < b for a, b in taken):
+                    break
+                hi += 1
+            region = words[lo : hi + 1]
+            caps, cap_end = self._capabilities(region)
+            types = sorted(self._heads[head])
+            s = words[lo][0].start
+            e = max(tok.end, cap_end)
+            count, addition, s = self._count(text, start, s)
+            plural = tok.text.endswith("s") and canon(tok.text) != tok.text
+            rt, cands, conf = self._by_capability(caps, types)
+            taken.append((s, e))
+            out.append(RobotMention(s, e, None, rt, cands, count, addition, plural, conf))
+        return out
+
+    def _capabilities(self, region: list[tuple[Token, Word | None]]) -> tuple[set[str], int]:
+        """Capabilities said in a robot phrase, and where the last of them ends.
+
+        A verb that is itself a capability word ("carrying", "transporting") but takes another
+        capability as its object ("carrying *a camera*") only links the robot to that object.
+        """
+        found: list[tuple[int, int, str]] = []
+        used = [False] * len(region)
+        for phrase, cap in self._cap_phrases:
+            n = len(phrase)
+            for j in range(len(region) - n + 1):
+                seq = region[j : j + n]
+                if any(used[j : j + n]):
+                    continue
+                if all(
+                    w is not None and p in w.canons for p, (_, w) in zip(phrase, seq, strict=True)
+                ):
+                    found.append((j, n, cap))
+                    for k in range(j, j + n):
+                        used[k] = True
+        found.sort()
+        kept = [
+            (j, n, cap)
+            for i, (j, n, cap) in enumerate(found)
+            if not (
+                n == 1
+                and region[j][0].text.endswith("ing")
+                and i + 1 < len(found)
+                and found[i + 1][2] != cap
+                and self._object_follows(region, j + 1, found[i + 1][0])
+            )
+        ]
+        caps = {cap for _, _, cap in kept}
+        last_end = max((region[j + n - 1][0].end for j, n, _ in kept), default=0)
+        return caps, last_end
+
+    @staticmethod
+    def _object_follows(region: list[tuple[Token, Word | None]], start: int, nxt: int) -> bool:
+        """Only an article or a count stands between a verb and the next capability."""
+        between = [tok.text for tok, _ in region[start:nxt]]
+        return len(between) <= 2 and all(
+            t in DETERMINERS or parse_count(t) is not None for t in between
+        )
+
+    def _by_capability(
+        self, caps: set[str], types: Iterable[str]
+    ) -> tuple[str | None, tuple[str, ...], float]:
+        """The type whose capabilities are exactly those said; ties and misses stay open."""
+        types = list(types)
+        if not caps:
+            if len(types) == 1:
+                return types[0], (types[0],), 0.85
+            return None, tuple(types), 0.0
+        scored = []
+        for rt in types:
+            have = set(self.project.robot_types[rt].capabilities)
+            if have & caps:
+                scored.append((len(caps - have), len(have - caps), rt))
+        if not scored:
+            return None, tuple(types), 0.0
+        scored.sort()
+        best = scored[0]
+        unique = len(scored) == 1 or scored[1][:2] != best[:2]
+        if best[0] == 0 and unique:
+            return best[2], (best[2],), 0.9 if best[1] == 0 else 0.85
+        return None, tuple(rt for _, _, rt in scored), 0.0

@@ -1,0 +1,226 @@
+"""Task mentions: chunks of catalogue words, decided against task names, copies, joins."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+
+from sitetwin.nl.lexicon import (
+    DETERMINERS,
+    GAP_WORDS,
+    GENERIC,
+    PREPOSITIONS,
+)
+from sitetwin.nl.link_index import Group, LinkIndex, Word, words_of
+from sitetwin.nl.mentions import TaskMention
+from sitetwin.nl.numbers import NUMBER, parse_ordinal
+
+__all__ = ["TaskLinks"]
+
+_AUXILIARIES = re.compile(
+    r"\s+(?:(?:must|will|shall|should|can|could|would|has|have|had|is|are|was|were|be|been"
+    r"|being|to|get|got|gets|need|needs|now|still|also|all|both)\s+)+"
+)
+_COPY_BEFORE = re.compile(
+    r"(?:\b(?P<q>both|all|each|every)\s+(?:of\s+)?(?:the\s+)?(?:" + NUMBER + r"\s+)?"
+    r"|\bthe\s+(?P<o>first|second|third|fourth|fifth|sixth|\d+(?:st|nd|rd|th)|other|last)\s+"
+    r"(?:one\s+of\s+the\s+)?)$"
+)
+
+
+class TaskLinks(LinkIndex):
+    """Finds the tasks a stretch of text names."""
+
+    def tasks(
+        self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]] = ()
+    ) -> list[TaskMention]:
+        """Task mentions in ``text[start:end]`` (normalised text), in order."""
+        found: list[TaskMention] = []
+        taken: list[tuple[int, int]] = list(masked)
+        for tid, pattern in self._task_ids:
+            for m in pattern.finditer(text, start, end):
+                if any(s < m.end() and m.start() < e for s, e in taken):
+                    continue
+                taken.append((m.start(), m.end()))
+                found.append(TaskMention(m.start(), m.end(), (tid,), (tid,), 1.0))
+        for chunk in self._chunks(text, start, end, taken):
+            mention = self._link_chunk(text, start, chunk)
+            if mention is not None:
+                found.append(mention)
+        found.sort(key=lambda m: m.start)
+        return self._settle(self._join(text, start, found))
+
+    def _chunks(
+        self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]
+    ) -> list[list[Word]]:
+        chunks: list[list[Word]] = []
+        current: list[Word] = []
+        gap_ok = False
+        last_end = start
+        for tok, word in self._words_in(text, start, end, masked):
+            between = text[last_end : tok.start]
+            joined = current and gap_ok and re.fullmatch(r"[\s'-]*", between) is not None
+            if word is not None and any(c in self._task_vocab for c in word.canons):
+                if not joined and current:
+                    chunks.append(current)
+                    current = []
+                current.append(word)
+                gap_ok = True
+            elif tok.text in GAP_WORDS and current and joined:
+                gap_ok = True
+            else:
+                if current:
+                    chunks.append(current)
+                current = []
+                gap_ok = False
+            last_end = tok.end
+        if current:
+            chunks.append(current)
+        return chunks
+
+    def _link_chunk(self, text: str, clause_start: int, chunk: list[Word]) -> TaskMention | None:
+        cs = {c for w in chunk for c in w.canons if c in self._task_vocab}
+        if not cs - GENERIC:
+            return None
+        fuzzy = min(w.score for w in chunk)
+        surfaces = {w.token.text for w in chunk}
+        for tier in ("primary", "secondary"):
+            decision = self._decide(cs, surfaces, tier)
+            if decision is not None:
+                keys, conf = decision
+                break
+        else:
+            return None
+        s, e = chunk[0].token.start, chunk[-1].token.end
+        cands = tuple(self._groups[k].members[0] for k in keys)
+        targets: tuple[str, ...] = ()
+        if len(keys) == 1:
+            targets, s = self._copies(text, clause_start, s, e, self._groups[keys[0]])
+        modifier = self._is_modifier(text, clause_start, s)
+        return TaskMention(s, e, cands, targets, round(conf * fuzzy, 3), modifier, frozenset(cs))
+
+    def _decide(
+        self, cs: set[str], surfaces: set[str], tier: str
+    ) -> tuple[list[str], float] | None:
+        """Groups a chunk's words fit: exact name > only name containing them > best cover."""
+        full: list[tuple[int, str, bool]] = []
+        exact: list[str] = []
+        partial: list[tuple[float, str]] = []
+        for key, g in self._groups.items():
+            variants = g.primary if tier == "primary" else g.secondary
+            best_missing: int | None = None
+            cover = 0.0
+            for v in variants:
+                kv = set(v)
+                if not (cs & kv) - GENERIC:
+                    continue
+                cover = max(cover, sum(self._weight.get(c, 1.0) for c in cs & kv))
+                if cs <= kv:
+                    missing = len(kv - cs - GENERIC)
+                    if (cs - GENERIC) == (kv - GENERIC):
+                        exact.append(key)
+                    if best_missing is None or missing < best_missing:
+                        best_missing = missing
+            if best_missing is not None:
+                literal = surfaces <= g.surfaces
+                full.append((best_missing, key, literal))
+            elif cover:
+                partial.append((cover, key))
+        exact = list(dict.fromkeys(exact))
+        if len(exact) == 1:
+            return exact, 1.0
+        if exact:
+            return exact, 0.0
+        if len(full) == 1:
+            return [full[0][1]], 0.9
+        if full:
+            full.sort()
+            as_written = [k for _, k, lit in full if lit]
+            if len(as_written) == 1:
+                return as_written, 0.85
+            return [k for _, k, _ in full], 0.0
+        if partial:
+            partial.sort(key=lambda ck: -ck[0])
+            if len(partial) == 1 or partial[0][0] > 1.5 * partial[1][0]:
+                return [partial[0][1]], 0.7
+            top = partial[0][0]
+            return [k for c, k in partial if c >= top / 1.5], 0.0
+        return None
+
+    def _copies(
+        self, text: str, clause_start: int, s: int, e: int, g: Group
+    ) -> tuple[tuple[str, ...], int]:
+        """Which copies a mention means, and where the mention starts ("*both* window ...").
+
+        The original unless the text says "both", "all", "each", "the second", ...
+        """
+        m = _COPY_BEFORE.search(text[clause_start:s])
+        q_start = clause_start + m.start() if m else s
+        if m and m.group("q"):
+            coordination = m.group("q") == "both" and re.match(r"\s*(?:,|and\b)", text[e:])
+            if not coordination:
+                return tuple(g.members), q_start
+        if m and m.group("o"):
+            word = m.group("o")
+            if word == "last":
+                return (g.members[-1],), q_start
+            if word == "other":
+                return ((g.members[1],) if len(g.members) == 2 else ()), q_start
+            k = parse_ordinal(word)
+            if k is not None and k <= len(g.members):
+                return (g.members[k - 1],), q_start
+            return (), q_start
+        if g.key in self.project.tasks:
+            return (g.key,), s
+        return ((g.members[0],) if len(g.members) == 1 else ()), s
+
+    @staticmethod
+    def _is_modifier(text: str, clause_start: int, s: int) -> bool:
+        words = words_of(text[clause_start:s])
+        while words and words[-1] in DETERMINERS:
+            words.pop()
+        return bool(words) and words[-1] in PREPOSITIONS
+
+    def _join(self, text: str, clause_start: int, mentions: list[TaskMention]) -> list[TaskMention]:
+        """Two open mentions split by a verb ("windows must be installed") may name one task."""
+        out: list[TaskMention] = []
+        for m in mentions:
+            prev = out[-1] if out else None
+            if (
+                prev is not None
+                and prev.ambiguous
+                and m.ambiguous
+                and prev.words
+                and m.words
+                and _AUXILIARIES.fullmatch(text[prev.end : m.start])
+            ):
+                decision = self._decide(set(prev.words | m.words), set(), "primary")
+                if decision is not None and len(decision[0]) == 1:
+                    g = self._groups[decision[0][0]]
+                    targets, s = self._copies(text, clause_start, prev.start, m.end, g)
+                    out[-1] = TaskMention(
+                        s,
+                        m.end,
+                        (g.members[0],),
+                        targets,
+                        round(0.85 * decision[1], 3),
+                        prev.modifier,
+                        prev.words | m.words,
+                    )
+                    continue
+            out.append(m)
+        return out
+
+    def _settle(self, mentions: list[TaskMention]) -> list[TaskMention]:
+        """An ambiguous mention next to one that settles it ("the wall will be drilled")."""
+        resolved = {t for m in mentions for t in m.targets}
+        out: list[TaskMention] = []
+        for m in mentions:
+            if m.ambiguous:
+                fits = [c for c in m.candidates if c in resolved]
+                if len(fits) == 1:
+                    m = TaskMention(m.start, m.end, m.candidates, (fits[0],), 0.8, m.modifier)
+            out.append(m)
+        return out
+
+    # ---------------------------------------------------------------------------- robots

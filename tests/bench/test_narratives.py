@@ -1,0 +1,191 @@
+"""The narrative benchmark: the generator, the paper's metrics, the reports, the command."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+from collections import Counter
+from dataclasses import fields
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import sitetwin.nl as nl
+from sitetwin.bench.cli import bench_app
+from sitetwin.bench.narratives import HELD_OUT, TUNED, TemplateSet, generate, narrative_project
+from sitetwin.bench.narratives.bench import run_benchmark
+from sitetwin.bench.narratives.score import Outcome, key, metrics, per_type, score
+from sitetwin.changes import (
+    AddConflict,
+    AddDependency,
+    RemoveDependency,
+    RobotCount,
+    RobotDown,
+    SetDuration,
+    ShiftStart,
+    apply,
+)
+from sitetwin.domain import Project
+from sitetwin.nl import Interpretation
+
+# ----------------------------------------------------------------------------- generator
+
+
+@pytest.mark.parametrize("templates", [TUNED, HELD_OUT])
+def test_five_equal_groups_whose_gold_applies(templates: TemplateSet) -> None:
+    narratives = generate(50, 3, templates)
+    assert Counter(n.group for n in narratives) == dict.fromkeys(range(1, 6), 10)
+    project = narrative_project()
+    kinds: Counter[int] = Counter()
+    for n in narratives:
+        assert len(n.gold) == n.group
+        apply(project, n.gold)
+        kinds.update(int(str(key(c)[0])) for c in n.gold)
+        assert n.text[0].isupper() and n.text.endswith(".")
+        assert "{" not in n.text
+    assert set(kinds) == {1, 2, 3, 4, 5}
+
+
+def test_the_same_seed_gives_the_same_narratives() -> None:
+    assert generate(20, 7, TUNED) == generate(20, 7, TUNED)
+    assert generate(20, 7, TUNED) != generate(20, 8, TUNED)
+    assert [n.id for n in generate(10, 0, HELD_OUT)][:2] == ["held-out-000", "held-out-001"]
+
+
+def test_duplicates_and_every_change_kind_occur() -> None:
+    narratives = generate(200, 0, TUNED)
+    assert any(len(set(n.gold)) < len(n.gold) for n in narratives)
+    gold = [c for n in narratives for c in n.gold]
+    for kind in (AddDependency, RemoveDependency, SetDuration, ShiftStart, RobotCount, AddConflict):
+        assert any(isinstance(c, kind) for c in gold), kind
+    assert any(isinstance(c, ShiftStart) and c.hours < 0 for c in gold)
+    assert any(isinstance(c, RobotCount) and c.delta > 0 for c in gold)
+    assert any("minutes" in n.text for n in narratives)
+
+
+def test_the_template_sets_share_no_phrasing() -> None:
+    for f in fields(TUNED):
+        ours, theirs = getattr(TUNED, f.name), getattr(HELD_OUT, f.name)
+        if isinstance(ours, tuple) and f.name not in ("hour_styles", "count_styles"):
+            assert not set(ours) & set(theirs), f.name
+    assert set(TUNED.hour_styles) != set(HELD_OUT.hour_styles)
+
+
+# ------------------------------------------------------------------------------- metrics
+
+
+def test_keys_are_the_papers_form() -> None:
+    assert key(AddConflict(tasks=("T9", "T13"))) == key(AddConflict(tasks=("T13", "T9")))
+    assert key(AddDependency(task="T1", successor="T2")) == (1, "T1", "T2", "+")
+    assert key(SetDuration(task="T6", hours=2 / 3)) == (2, "T6", 0.666667)
+    assert key(RobotDown(robot="R1-1"))[0] == 0
+
+
+def outcome(gold: list[object], predicted: list[object], group: int = 1) -> Outcome:
+    return Outcome(group, tuple(map(key, gold)), tuple(map(key, predicted)), 0.001)  # type: ignore[arg-type]
+
+
+def test_metrics_count_misses_extras_and_duplicates() -> None:
+    a, b = SetDuration(task="T6", hours=2), ShiftStart(task="T7", hours=1)
+    wrong_value = ShiftStart(task="T7", hours=2)
+    right = outcome([a, b], [b, a])
+    assert right.correct and right.type_hits == right.exact_hits == 2
+    value = outcome([a, b], [a, wrong_value])
+    assert (value.type_hits, value.exact_hits, value.correct) == (2, 1, False)
+    extra = outcome([a], [a, RobotDown(robot="R1-1")])
+    assert (extra.size, extra.type_hits, extra.exact_hits) == (2, 1, 1)
+    twice = outcome([a, a], [a])
+    assert (twice.size, twice.exact_hits, twice.correct) == (2, 1, False)
+    m = metrics([right, value, extra, twice])
+    assert m.constraint_accuracy == pytest.approx((2 + 2 + 1 + 1) / 8)
+    assert m.parameter_accuracy == pytest.approx((2 + 1 + 1 + 1) / 8)
+    assert m.correct_rate == 0.25
+    types = {t.type: t for t in per_type([right, value, extra])}
+    assert (types[3].gold, types[3].predicted, types[3].hits) == (2, 2, 1)
+    assert types[0].predicted == 1 and types[0].precision == 0.0
+
+
+def test_overall_is_the_mean_of_the_groups() -> None:
+    a = SetDuration(task="T6", hours=2)
+    s = score([outcome([a], [a], 1), outcome([a, a], [], 2), outcome([a, a], [a, a], 2)])
+    assert s.groups[1].correct_rate == 1.0 and s.groups[2].correct_rate == 0.5
+    assert s.overall.correct_rate == 0.75
+    assert s.latency_ms["p95"] == pytest.approx(1.0)
+
+
+# ------------------------------------------------------------------------------- reports
+
+
+def test_reports_with_the_rules(tmp_path: Path) -> None:
+    scores, written = run_benchmark(
+        tmp_path, n=25, seed=1, sets=["tuned", "held-out"], command="sitetwin bench narratives"
+    )
+    assert [p.name for p in written] == ["report.json", "report.md", "accuracy.svg"]
+    assert scores["tuned"].overall.correct_rate >= 0.95
+    data = json.loads((tmp_path / "report.json").read_text())
+    assert data["backend"] == "rules"
+    assert data["paper"]["gpt-4.1"]["correct_rate"] == 97.6
+    tuned = data["sets"]["tuned"]
+    assert len(tuned["narratives"]) == 25
+    assert set(tuned["groups"]) == {"1", "2", "3", "4", "5"}
+    first = tuned["narratives"][0]
+    assert {"id", "text", "gold", "predicted", "described", "questions", "correct", "ms"} <= set(
+        first
+    )
+    md = (tmp_path / "report.md").read_text()
+    assert "| gpt-4.1 (paper) | paper's 500 | 99.8% | 99.2% | 97.6% |" in md
+    assert "| claude-haiku (paper) | paper's 500 | 96.2% | 74.9% | 45.4% |" in md
+    assert "| sitetwin rules | held-out |" in md
+    assert "its misses were never used to change the rules" in md
+    svg = ET.parse(tmp_path / "accuracy.svg").getroot()
+    assert svg.tag.endswith("svg")
+    assert len(svg.findall(".//{http://www.w3.org/2000/svg}rect")) >= 2 * 5 * 3
+
+
+def test_a_reader_that_finds_nothing_scores_zero(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def nothing(text: str, _project: Project) -> Interpretation:
+        return Interpretation(text=text, backend="nothing")
+
+    monkeypatch.setitem(nl.BACKENDS, "nothing", nothing)
+    scores, _ = run_benchmark(tmp_path, n=10, seed=0, sets=["tuned"], backend="nothing")
+    m = scores["tuned"].overall
+    assert (m.constraint_accuracy, m.parameter_accuracy, m.correct_rate) == (0.0, 0.0, 0.0)
+
+
+# ------------------------------------------------------------------------------- command
+
+
+def test_the_command(tmp_path: Path) -> None:
+    runner = CliRunner()
+    result = runner.invoke(
+        bench_app,
+        ["narratives", "--n", "10", "--seed", "2", "--templates", "held-out", "--out",
+         str(tmp_path), "--json"],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.output)
+    assert summary["backend"] == "rules"
+    assert set(summary["sets"]) == {"held-out"}
+    assert 0 <= summary["sets"]["held-out"]["correct_rate"] <= 1
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert "--templates held-out" in report["command"]
+    table = runner.invoke(bench_app, ["narratives", "--n", "5", "--out", str(tmp_path)])
+    assert table.exit_code == 0
+    assert "gpt-4.1 (paper)" in table.output
+
+
+def test_the_command_refuses_bad_input(tmp_path: Path) -> None:
+    runner = CliRunner()
+    bad = runner.invoke(bench_app, ["narratives", "--backend", "gpt", "--out", str(tmp_path)])
+    assert bad.exit_code == 2
+    assert "unknown backend 'gpt'" in bad.output
+    no_key = runner.invoke(
+        bench_app,
+        ["narratives", "--backend", "anthropic", "--out", str(tmp_path)],
+        env={"ANTHROPIC_API_KEY": ""},
+    )
+    assert no_key.exit_code == 2
+    assert "no API key for anthropic" in no_key.output
