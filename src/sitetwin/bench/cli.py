@@ -150,3 +150,85 @@ def paper_cmd(
     )
     outcome = run_cases(cases, config, console=err, description=f"paper {family.value}")
     _finish(outcome, out_dir, info, as_json)
+
+
+class TemplateChoice(StrEnum):
+    both = "both"
+    tuned = "tuned"
+    held_out = "held-out"
+
+
+@bench_app.command("narratives")
+def narratives_cmd(
+    out_dir: Annotated[Path, typer.Option("--out", help="Folder for the reports.")],
+    n: Annotated[int, typer.Option("--n", min=5, help="Narratives per template set.")] = 500,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the narrative generator.")] = 0,
+    backend: Annotated[
+        str, typer.Option(help="rules, openai, anthropic, openai-compatible or hybrid.")
+    ] = "rules",
+    model: Annotated[str | None, typer.Option(help="Model name (LLM backends).")] = None,
+    base_url: Annotated[str | None, typer.Option(help="API base URL (LLM backends).")] = None,
+    templates: Annotated[
+        TemplateChoice, typer.Option(help="Template set(s): tuned, held-out or both.")
+    ] = TemplateChoice.both,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """The paper's narrative benchmark: five groups of 1-5 changes, its three metrics."""
+    from rich.progress import Progress
+
+    from sitetwin.bench.narratives.bench import run_benchmark
+    from sitetwin.bench.narratives.report import PAPER_LLM_RESULTS
+    from sitetwin.errors import SiteTwinError
+
+    sets = ["tuned", "held-out"] if templates is TemplateChoice.both else [templates.value]
+    argv = ["sitetwin", "bench", "narratives", "--n", str(n), "--seed", str(seed)]
+    argv += ["--backend", backend, "--templates", templates.value, "--out", str(out_dir)]
+    argv += ["--model", model] if model else []
+    argv += ["--base-url", base_url] if base_url else []
+    options = {"model": model, "base_url": base_url}
+    try:
+        with Progress(console=err, transient=True) as progress:
+            task = progress.add_task(f"narratives ({backend})", total=n * len(sets))
+            scores, written = run_benchmark(
+                out_dir,
+                n=n,
+                seed=seed,
+                sets=sets,
+                backend=backend,
+                command=shlex.join(argv),
+                options=options,
+                advance=lambda: progress.advance(task),
+            )
+    except SiteTwinError as e:
+        _fail(str(e))
+    if as_json:
+        summary = {
+            name: {
+                "constraint_accuracy": s.overall.constraint_accuracy,
+                "parameter_accuracy": s.overall.parameter_accuracy,
+                "correct_rate": s.overall.correct_rate,
+                "latency_ms": s.latency_ms,
+            }
+            for name, s in scores.items()
+        }
+        out.print_json(json.dumps({"backend": backend, "sets": summary}))
+        return
+    table = Table(title="narratives (mean over the five groups)", title_justify="left")
+    for col in ("reader", "templates", "Constraint Acc.", "Parameter Acc.", "Correct Rate"):
+        table.add_column(col)
+    table.add_column("p95 ms", justify="right")
+    for name, s in scores.items():
+        m = s.overall
+        table.add_row(
+            backend,
+            name,
+            *(
+                f"{100 * v:.1f}%"
+                for v in (m.constraint_accuracy, m.parameter_accuracy, m.correct_rate)
+            ),
+            f"{s.latency_ms['p95']:.2f}",
+        )
+    for model_name, figures in PAPER_LLM_RESULTS.items():
+        table.add_row(f"{model_name} (paper)", "paper's", *(f"{v:.1f}%" for v in figures), "")
+    (out if out.is_terminal else Console(highlight=False, width=120, file=out.file)).print(table)
+    out.print("wrote " + ", ".join(str(p) for p in written), markup=False, soft_wrap=True)
