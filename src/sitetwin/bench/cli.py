@@ -77,7 +77,9 @@ def _print_summary(outcome: Outcome) -> None:
                 str(s.max_constraints),
                 *(f"{x:.3f}" for x in (t.mean, t.median, t.p95, t.max)),
             )
-    out.print(table)
+    # Logs and pipes get 80 columns by default, too narrow for the table.
+    wide = out if out.is_terminal else Console(highlight=False, width=120, file=out.file)
+    wide.print(table)
 
 
 def _finish(outcome: Outcome, out_dir: Path, info: ReportInfo, as_json: bool) -> None:

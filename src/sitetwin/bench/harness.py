@@ -198,15 +198,27 @@ def run_cases(
     """Run every case (``config.jobs`` at a time) with a progress bar; records in case order."""
     clock = time.monotonic()
     records: list[Record | None] = [None] * len(cases)
-    failed = 0
+    failed = finished = 0
+    step = max(len(cases) // 20, 1)
     with _progress(console, len(cases)) as progress:
         bar = progress.add_task(description, total=len(cases), failed=0)
+        plain = not progress.console.is_terminal
 
         def done(i: int, record: Record) -> None:
-            nonlocal failed
+            nonlocal failed, finished
             records[i] = record
             failed += record.failed
+            finished += 1
             progress.update(bar, advance=1, failed=failed)
+            if plain and (finished % step == 0 or finished == len(cases)):
+                # A log (not a terminal) gets no live bar: a line every 5% instead.
+                elapsed = time.monotonic() - clock
+                progress.console.print(
+                    f"{description}: {finished}/{len(cases)} done, {failed} failed, "
+                    f"{elapsed:.0f} s",
+                    markup=False,
+                    highlight=False,
+                )
 
         if config.jobs <= 1:
             for i, case in enumerate(cases):

@@ -40,6 +40,14 @@ def _version(dist: str) -> str | None:
         return None
 
 
+def _load_average() -> list[float] | None:
+    """1/5/15-minute load when the run starts: other work on the machine skews times."""
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        return None
+
+
 def machine_info() -> dict[str, Any]:
     return {
         "cpu_count": os.cpu_count(),
@@ -50,4 +58,5 @@ def machine_info() -> dict[str, Any]:
         "sitetwin": __version__,
         "git": _git_revision(),
         "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+        "load_average": _load_average(),
     }

@@ -193,7 +193,7 @@ def markdown(outcome: Outcome, info: ReportInfo) -> str:
         "",
         f"Machine: {m.get('cpu_count')} CPUs, {m.get('platform')}, Python {m.get('python')}, "
         f"OR-Tools {m.get('ortools')}, sitetwin {m.get('sitetwin')} ({m.get('git')}), "
-        f"{m.get('date')}.",
+        f"{m.get('date')}, load average at start {m.get('load_average')}.",
         "",
         f"Settings: {settings}. Wall time of the run: {_s(outcome.wall_s)} s.",
         "",
