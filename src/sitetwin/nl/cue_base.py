@@ -74,6 +74,8 @@ class Cue:
     """Needs a directive in the clause ("must", "requested") and its arguments close by."""
     strong: bool = False
     """Robot additions that need no "more"/"new" to mean more robots ("rented")."""
+    terse: bool = False
+    """Found without a verb ("painting 1.5 h"): less certain (``terse``)."""
 
 
 @dataclass(frozen=True, slots=True)

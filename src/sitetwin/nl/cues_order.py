@@ -51,6 +51,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
         weak=True,
     ),
     Spec(DEP, pattern(r"\bafter\b"), weak=True),
+    # "hold the plastering until the bricks are laid" (an order: needs a directive)
+    Spec(DEP, pattern(r"\b(?:until|till|til)\b"), weak=True),
     Spec(DEP, pattern(r"\b(?:before|prior\s+to|ahead\s+of)\b"), pred_first=True, weak=True),
     Spec(
         DEP,
@@ -110,6 +112,23 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
     ),
     # --- conflicts: "X and Y can't run at the same time"
+    # "please don't schedule the inspection during painting"
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:don't|do\s+not|never|avoid)\s+(?:schedule|scheduling|plan|planning|run|running"
+            r"|put|putting|do|doing|have|having|let)\b(?=[^;.]{0,60}?\b(?:during|while|whilst"
+            r"|alongside|together\s+with|at\s+the\s+same\s+time\s+as|in\s+parallel\s+with)\b)"
+        ),
+    ),
+    # "no drilling while wiring", "no painting during the inspection"
+    Spec(
+        CON,
+        pattern(
+            r"\bno\b(?=(?:\s+[a-z0-9'-]+){1,5}?\s+(?:while|whilst|during|alongside"
+            r"|at\s+the\s+same\s+time\s+as)\b)"
+        ),
+    ),
     Spec(
         CON,
         pattern(
@@ -151,7 +170,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
         Kind.CONFLICT_REMOVE,
         pattern(
             r"\b(?:can|may|could|(?:are|is)\s+(?:allowed|free|able)\s+to)\s+(?:now\s+|again\s+"
-            rf"|also\s+)?(?:be\s+)?(?:{RUN}\s+)?{TOGETHER}(?:\s+again)?\b"
+            rf"|also\s+)?(?:be\s+)?(?:(?:{RUN}\s+)?{TOGETHER}|overlap)(?:\s+again)?\b"
         ),
     ),
     Spec(

@@ -45,6 +45,14 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(D, pattern(r"\bfrom\s+(?:§D|§N)\s+to\s+(?P<v>§D)")),
+    # "wiring 3h not 2", "painting: 90 min, not 60"
+    Spec(
+        D,
+        pattern(
+            r"(?P<v>§D),?\s+(?:and\s+)?not\s+(?:the\s+)?(?:planned\s+|usual\s+)?(?:§D|§N)\b"
+            r"(?!\s*(?:late|early|later|earlier|behind|ahead))"
+        ),
+    ),
     # "the estimate ... has been revised to 2 hours", "its duration was raised to 90 minutes"
     Spec(
         D,
@@ -82,7 +90,14 @@ TIME_SPECS: tuple[Spec, ...] = (
     ),
     Spec(
         Kind.DURATION_DELTA,
-        pattern(r"\badd(?:s|ed|ing)?\s+(?:an?\s+)?(?:extra\s+|additional\s+)?(?P<v>§D)\s+to\b"),
+        pattern(r"\b(?:run|runs|running|ran|go|goes|going|went)\s+§H(?P<v>§D)\s+(?:over|long)\b"),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\badd(?:s|ed|ing)?\s+(?:an?\s+)?(?:extra\s+|additional\s+|another\s+)?(?P<v>§D)"
+            r"(?:\s+to\b|(?=\s*(?:[.,;!]|$)))"
+        ),
     ),
     Spec(
         Kind.DURATION_DELTA,
@@ -116,6 +131,9 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     # --- start shifts: "an hour late", "delayed by 2 hours", "arrive in 150 minutes"
+    # terse notes: "paint +1h", "T8 -30min" (the paper's own notation for type 3)
+    Spec(S, pattern(r"(?<![\w.+-])\+\s?(?P<v>§D)")),
+    Spec(S, pattern(r"(?<![\w.+-])-(?=\d)(?P<v>§D)"), sign=-1),
     Spec(
         S,
         pattern(
@@ -128,7 +146,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed\s+back|set\s+back"
             r"|held\s+up|held\s+back|put\s+back|deferred|behind(?:\s+schedule)?|slipped|slips"
-            r"|slip|moved\s+back|starts?\s+later|starting\s+later)\s+(?:by|for|of)\s+§H(?P<v>§D)"
+            r"|slip|moved\s+back|starts?\s+later|starting\s+later)\s+(?:(?:by|for|of)\s+)?§H"
+            r"(?P<v>§D)"
         ),
     ),
     Spec(
@@ -209,7 +228,8 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         E,
         pattern(
-            r"\b(?:start|starts|starting|begin|begins|beginning|arrive|arrives|arriving"
+            r"\b(?:start|starts|starting|begin|begins|beginning|arrive|arrives|arriving|come"
+            r"|comes|coming|get\s+(?:here|there)|show\s+up|turn\s+up|be\s+(?:here|there|on\s+site)"
             r"|available|delivered|ready)\s+(?:at|from|after|no\s+earlier\s+than|not\s+before)\s+"
             r"(?P<v>§TP)"
         ),
@@ -217,7 +237,8 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         E,
         pattern(
-            r"\b(?:pushed|moved|postponed|delayed|rescheduled|shifted|deferred|put\s+off)"
+            r"\b(?:pushed|moved|postponed|delayed|rescheduled|shifted|deferred|put\s+off|moves"
+            r"|slides|slid|slips|slipped|goes|went|shifts)"
             r"(?:\s+back)?\s+(?:to|until|till)\s+(?P<v>§TP)"
         ),
     ),
@@ -239,6 +260,15 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:finished|done|completed|complete|ready|finish|over)\s+(?:by|within"
             r"|no\s+later\s+than)\s+(?P<v>§TD)"
+        ),
+        weak=True,
+    ),
+    # "asked us to finish the site inspection by hour 4"
+    Spec(
+        DL,
+        pattern(
+            r"\b(?:finish|finished|complete|completed|wrap\s+up|get)\s+(?:[a-z0-9.'-]+\s+){1,5}?"
+            r"(?:done\s+|finished\s+|completed\s+)?(?:by|within|no\s+later\s+than)\s+§H(?P<v>§TP)"
         ),
         weak=True,
     ),

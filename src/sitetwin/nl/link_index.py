@@ -19,6 +19,7 @@ from sitetwin.nl.lexicon import (
     CAPABILITY_GENERIC,
     CAPABILITY_SYNONYMS,
     GAP_WORDS,
+    GENERIC,
     NOT_TYPOS,
     STOP,
 )
@@ -136,6 +137,14 @@ class LinkIndex:
             if n and words_of(n)
         )
         """First words of task names ("lay", "install"): a clause starting so is an order."""
+        move = canon("move")
+        self.transport = frozenset(
+            tid
+            for tid, t in self.project.tasks.items()
+            if t.label and words_of(t.label) and canon(words_of(t.label)[0]) == move
+        )
+        """Tasks that bring material ("Move Window", "Deliver Bricks"): what is late when
+        the material is."""
         self._task_ids = [
             (tid, id_pattern(tid)) for tid in self.project.tasks if looks_like_id(tid)
         ]
@@ -206,6 +215,11 @@ class LinkIndex:
     def originals(self) -> list[str]:
         """One id per catalogue task: the original, or the first copy if it has none."""
         return [g.members[0] for g in self._groups.values()]
+
+    def nouns(self, tid: str) -> set[str]:
+        """The catalogue words of a task's name without its verb ("Move Window" -> window)."""
+        words = canons_of(self.project.tasks[tid].label)
+        return set(words[1:]) - GENERIC
 
     def label(self, tid: str) -> str:
         task = self.project.tasks.get(tid)

@@ -28,12 +28,14 @@ from sitetwin.changes import (
     ShiftStart,
 )
 from sitetwin.domain.models import Project
-from sitetwin.nl.check import Draft, settle
+from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
+from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention
 from sitetwin.nl.model import About, Clarification, Interpretation
-from sitetwin.nl.text import normalise
+from sitetwin.nl.terse import terse_cues
+from sitetwin.nl.text import canon, normalise, tokenize
 
 __all__ = ["interpret_rules"]
 
@@ -41,6 +43,7 @@ BASE_CONFIDENCE = 0.95
 WEAK_CUE = 0.85
 CARRIED = 0.85
 HEDGED = 0.85
+TERSE = 0.8
 
 _NEGATION = re.compile(r"\b(?:not|never|cannot|hardly|neither|nor)\b|n't\b|\bno\b(?!\s*,)")
 _HEDGE = re.compile(
@@ -53,19 +56,29 @@ _HYPOTHETICAL = re.compile(
 )
 _INTERROGATIVE = re.compile(
     r"^(?:can|could|will|would|shall|should|is|are|was|were|do|does|did|has|have|had|what|when"
-    r"|where|why|how|which|who|whose|isn't|aren't|doesn't|don't|won't)\b"
+    r"|where|why|how|which|who|whose)\b(?!')"  # "can't paint till ..." states; "?" asks
     r"(?!(?<=^do)\s+(?:the|a|an|all|both|this|that)\b)"  # "Do the framing first" is an order
 )
-_POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please)\b")
+_POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please|pls|plz)\b")
 _DIRECTIVE = re.compile(
     r"\b(?:must|should|has\s+to|have\s+to|had\s+to|needs?\s+to|need|needs|required|requires?"
-    r"|request(?:ed|s)?|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please"
+    r"|request(?:ed|s)?|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please|pls|plz"
     r"|let's|let\s+us|schedule|prefer(?:s|red)?|asked|asks|is\s+to|are\s+to|ought\s+to|shall"
     r"|demands?|demanded|mandatory|necessary|can't|cannot|can\s+not|mustn't|shouldn't|keep)\b"
 )
 _IMPERATIVE = re.compile(
-    r"^(?:do|complete|finish|schedule|put|make|start|begin|run|perform|get|plan|have|keep|let)\b"
+    r"^(?:do|complete|finish|schedule|put|make|start|begin|run|perform|get|plan|have|keep|let"
+    r"|hold|wait|pause)\b"
 )
+_PAST = re.compile(
+    r"\b(?:yesterday|last\s+(?:week|time|month|year|night|job|project|shift)|previously"
+    r"|in\s+the\s+past|on\s+the\s+(?:last|previous)\s+(?:job|project|site)|usually|normally"
+    r"|typically|ago)\b"
+)
+_PAST_VERB = re.compile(
+    r"\b(?:took|lasted|was|were|needed|required|had|ran|used\s+to|takes|needs|lasts)\b"
+)
+"""A past or habitual report ("last week the wiring took 3 hours") changes nothing now."""
 _COORDINATION = re.compile(r"^(?:\s*(?:,|and|or|as\s+well\s+as|&|plus)\s*)+(?:the\s+|both\s+)?$")
 
 _SUBJECT_KINDS = frozenset(
@@ -82,6 +95,11 @@ _SUBJECT_KINDS = frozenset(
         Kind.CLOCK,
     }
 )
+_WORK = frozenset(
+    canon(w) for w in re.findall(r"\w+", "task job work activity step phase operation crew team")
+)
+"""Words that make a mention name work, not material ("the window *task* is late")."""
+_LATE_KINDS = frozenset({Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.EARLIEST})
 _ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK, Kind.ROBOT_TOTAL})
 _FAMILY = {
     Kind.DURATION: "duration",
@@ -95,6 +113,10 @@ _FAMILY = {
     Kind.DEADLINE_LIFT: "deadline",
     Kind.CLOCK: "deadline",
 }
+
+
+def _start(cue: Cue) -> int:
+    return cue.start
 
 
 @dataclass
@@ -114,11 +136,13 @@ class _Reader:
     project: Project
     text: str = ""
     linker: Linker = field(init=False)
+    _verb_canons: frozenset[str] = field(init=False, default=frozenset())
     out: list[Draft | Clarification] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.text = normalise(self.original)
         self.linker = Linker(self.project)
+        self._verb_canons = frozenset(canon(v) for v in self.linker.task_verbs)
 
     # ------------------------------------------------------------------------ outputs
 
@@ -162,7 +186,8 @@ class _Reader:
         views = [self._view(c) for c in split_clauses(self.text)]
         history: list[TaskMention] = []
         for i, view in enumerate(views):
-            if view.skipped:
+            if view.skipped:  # asks or supposes; still names what "it" may refer to next
+                history.extend(view.tasks)
                 continue
             c = view.clause
             seen: set[tuple[str, ...]] = set()
@@ -174,6 +199,7 @@ class _Reader:
                 if cue.weak and not self._directive(c):
                     continue
                 conf = BASE_CONFIDENCE * (WEAK_CUE if cue.weak else 1.0)
+                conf *= TERSE if cue.terse else 1.0
                 if self._hedged(c, cue):
                     conf *= HEDGED
                 if cue.kind in _SUBJECT_KINDS:
@@ -201,9 +227,11 @@ class _Reader:
             for c in find_cues(t, clause.start, clause.end)
             if (robots or c.kind not in _ROBOT_KINDS) and (not c.weak or self._directive(clause))
         ]
+        cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
         body = clause.text
         asked = clause.question or bool(_INTERROGATIVE.match(body))
         skipped = (asked and not _POLITE.search(body)) or bool(_HYPOTHETICAL.search(body))
+        skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         return _ClauseView(clause, tasks, robots, cues, skipped)
 
     def _negated(self, cue: Cue, lo: int) -> bool:
@@ -216,7 +244,7 @@ class _Reader:
         if _DIRECTIVE.search(clause.text) or _IMPERATIVE.match(clause.text):
             return True
         first = clause.text.split(maxsplit=1)[0] if clause.text.split() else ""
-        return first in self.linker.task_verbs
+        return canon(first) in self._verb_canons
 
     def _hedged(self, clause: Clause, cue: Cue) -> bool:
         outside = self.text[clause.start : cue.start] + " " + self.text[cue.end : clause.end]
@@ -290,6 +318,8 @@ class _Reader:
         # "Painting and wiring are both delayed": the subject and what is coordinated with it.
         group = [mention] if carried else self._group(view.tasks, mention, leftwards=True)
         span = cue_span if carried else self._span(cue_span, *[(m.start, m.end) for m in group])
+        if cue.kind in _LATE_KINDS:
+            group = [self._material(m) for m in group]
         for m in group:
             if m.ambiguous:
                 self.ask_task(m)
@@ -302,6 +332,24 @@ class _Reader:
         conf *= min(m.confidence for m in group) * (CARRIED if carried else 1.0)
         for tid in targets:
             self._subject_change(cue, tid, span, conf)
+
+    def _material(self, m: TaskMention) -> TaskMention:
+        """ "The window frames are late": a thing, not work, is late, so its delivery is.
+
+        Only for a mention that names no work (no task verb) and whose candidates hold
+        exactly one transport task for exactly those words.
+        """
+        said = {
+            canon(t.text) for t in tokenize(self.text, m.start, min(len(self.text), m.end + 12))
+        }
+        if not m.ambiguous or m.words & self._verb_canons or said & _WORK:
+            return m
+        moves = [c for c in m.candidates if c in self.linker.transport]
+        if len(moves) > 1:
+            moves = [c for c in moves if self.linker.nouns(c) == set(m.words) - GENERIC]
+        if len(moves) != 1:
+            return m
+        return TaskMention(m.start, m.end, m.candidates, (moves[0],), 0.75, m.modifier, m.words)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
         task = self.project.tasks[tid]
@@ -378,6 +426,8 @@ class _Reader:
         tasks = view.tasks
         before = [m for m in tasks if m.start >= lo and m.end <= cue.start]
         after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
+        if not before:  # "can't *paint* till the inspection is done": the verb is the task
+            before = [m for m in tasks if cue.start <= m.start and m.end <= cue.end]
         if cue.weak:
             before = [m for m in before if cue.start - m.end <= 40]
             after = [m for m in after if m.start - cue.end <= 30]
@@ -535,7 +585,27 @@ class _Reader:
             self.ask(f"How many {label} robots?", span, [rt], "amount")
             return
         delta = -n if cue.kind is Kind.ROBOT_DOWN else n
+        definite = count is None and not mention.plural  # "the sprayer", not "one of the"
+        if delta < 0 and definite and self._down_instead(rt, n, span, conf):
+            return
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
+
+    def _down_instead(self, rt: str, n: int, span: tuple[int, int], conf: float) -> bool:
+        """ "The sprayer is down" when it is the only one: that robot is down, the fleet stays.
+
+        A smaller fleet would leave a task nobody can do (the project refuses it); a robot
+        out of service is a state the planner reports on instead.
+        """
+        up = [
+            r.id
+            for r in self.project.robots
+            if r.type == rt and r.id not in self.project.robots_down
+        ]
+        if len(up) < n or problem(self.project, RobotCount(robot_type=rt, delta=-n)) is None:
+            return False
+        for rid in up[:n]:
+            self.emit(RobotDown(robot=rid), span, conf)
+        return True
 
     def result(self, backend: str) -> Interpretation:
         return settle(self.original, self.project, backend, self.out)

@@ -28,6 +28,12 @@ _COPY_BEFORE = re.compile(
 )
 
 
+def _predicate(chunk: list[Word]) -> bool:
+    """A chunk ending in a past participle ("installation moved") may end in its verb."""
+    last = chunk[-1].token.text
+    return len(chunk) > 1 and last.endswith("ed") and len(last) > 4
+
+
 class TaskLinks(LinkIndex):
     """Finds the tasks a stretch of text names."""
 
@@ -45,6 +51,10 @@ class TaskLinks(LinkIndex):
                 found.append(TaskMention(m.start(), m.end(), (tid,), (tid,), 1.0))
         for chunk in self._chunks(text, start, end, taken):
             mention = self._link_chunk(text, start, chunk)
+            if mention is not None and mention.ambiguous and _predicate(chunk):
+                # "the window installation *moved* to hour 6": the verb is not in the name
+                shorter = self._link_chunk(text, start, chunk[:-1])
+                mention = shorter if shorter is not None and not shorter.ambiguous else mention
             if mention is not None:
                 found.append(mention)
         found.sort(key=lambda m: m.start)

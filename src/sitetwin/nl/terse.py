@@ -1,0 +1,61 @@
+"""Terse notes: a task and an amount with no verb ("frame install 2h", "painting: 1.5 h").
+
+Foremen's texts and lists drop the verb ("wiring takes 2.5 h, painting 1.5 h"). A duration
+(or a factor) right after a task mention, ending its clause or list item, is read as the
+task's new duration; "15 min extra" as an increase. Such a cue is less certain than one
+with a verb, and never overrides one.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+
+from sitetwin.nl.cue_base import Cue, Kind
+from sitetwin.nl.mentions import TaskMention
+from sitetwin.nl.numbers import DURATION, FACTOR, parse_duration, parse_factor
+
+__all__ = ["terse_cues"]
+
+_AMOUNT = re.compile(rf"(?P<d>{DURATION})|(?P<f>{FACTOR}|double\s+the\s+time)")
+_GAP = re.compile(
+    r"\s*(?:[:=~]|-+>?|\u2192|\s-\s)?\s*(?:(?:now|approx\.?|about|around|roughly|is|will\s+be"
+    r"|should\s+be)\s+)?$"
+)
+_END = re.compile(
+    r"(?P<x>\s+(?:extra|more|longer|over|less|shorter|total|in\s+total))?"
+    r"\s*(?:$|[,;.!)]|\band\b|\bthen\b|\beach\b)"
+)
+
+
+def terse_cues(
+    text: str, start: int, end: int, tasks: Sequence[TaskMention], cues: Sequence[Cue]
+) -> list[Cue]:
+    """Verb-less duration cues in ``text[start:end]`` that no other cue already covers."""
+    out: list[Cue] = []
+    for m in _AMOUNT.finditer(text, start, end):
+        if any(c.start < m.end() and m.start() < c.end for c in cues):
+            continue
+        before = [
+            t for t in tasks if t.end <= m.start() and _GAP.fullmatch(text[t.end : m.start()])
+        ]
+        tail = _END.match(text, m.end(), end)
+        if not before or tail is None:
+            continue
+        extra = (tail.group("x") or "").strip()
+        cue_end = m.end() + (len(tail.group("x")) if tail.group("x") else 0)
+        if m.group("f"):
+            factor = parse_factor(m.group()) or (2.0 if m.group().startswith("double") else None)
+            if factor is not None:
+                out.append(Cue(Kind.DURATION_FACTOR, m.start(), cue_end, factor, terse=True))
+            continue
+        d = parse_duration(m.group())
+        if d is None:
+            continue
+        if extra in ("extra", "more", "longer", "over") or d.extra:
+            out.append(Cue(Kind.DURATION_DELTA, m.start(), cue_end, d.hours, terse=True))
+        elif extra in ("less", "shorter"):
+            out.append(Cue(Kind.DURATION_DELTA, m.start(), cue_end, -d.hours, terse=True))
+        else:
+            out.append(Cue(Kind.DURATION, m.start(), cue_end, d.hours, terse=True))
+    return out
