@@ -82,3 +82,41 @@ def masonry() -> Project:
 def with_deadline() -> Project:
     """Big fleet where painting must finish by hour 8."""
     return apply(big_fleet(), [SetDeadline(task="T13", hours=8)])
+
+
+def facade() -> Project:
+    """A third trade: roofing and facade work, with a drone and a tile layer."""
+    return Project(
+        name="Roof and facade",
+        capabilities={
+            "nail_gun": "Pneumatic nail gun",
+            "tile_gripper": "Tile gripper",
+            "high_payload": "High payload arm",
+            "sealant": "Sealant nozzle",
+            "water_jet": "Water jet",
+            "camera": "Camera",
+            "cart": "Material cart",
+        },
+        robot_types={
+            "NB": RobotType(name="Nailing robot", capabilities=["nail_gun"]),
+            "TL": RobotType(name="Tile layer", capabilities=["tile_gripper", "high_payload"]),
+            "SR": RobotType(name="Sealing robot", capabilities=["sealant"]),
+            "WR": RobotType(name="Facade washer", capabilities=["water_jet"]),
+            "DR": RobotType(name="Inspection drone", capabilities=["camera"], aliases=["drone"]),
+            "CT": RobotType(name="Cart", capabilities=["cart"]),
+        },
+        tasks={
+            "F1": Task(name="Deliver Roof Tiles", duration_hours=0.5, requires=["cart"]),
+            "F2": Task(name="Install Roof Battens", duration_hours=2, requires=["nail_gun"]),
+            "F3": Task(
+                name="Lay Roof Tiles",
+                duration_hours=4,
+                requires=["tile_gripper", "high_payload"],
+                after=["F1", "F2"],
+            ),
+            "F4": Task(name="Seal Facade Joints", duration_hours=1.5, requires=["sealant"]),
+            "F5": Task(name="Clean Facade", duration_hours=1, requires=["water_jet"], after=["F4"]),
+            "F6": Task(name="Scaffold Inspection", duration_hours=0.5, requires=["camera"]),
+        },
+        fleet={"NB": 2, "TL": 2, "SR": 1, "WR": 1, "DR": 1, "CT": 2},
+    )

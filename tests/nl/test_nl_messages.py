@@ -8,13 +8,14 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import pytest
-from nl_catalogues import big_fleet, case_study, masonry, with_history
+from nl_catalogues import big_fleet, case_study, facade, masonry, with_deadline, with_history
 
 from sitetwin.changes import (
     AddConflict,
     AddDependency,
     Change,
     RemoveConflict,
+    RemoveDependency,
     RobotCount,
     RobotDown,
     RobotUp,
@@ -32,6 +33,8 @@ PROJECTS: dict[str, Callable[[], Project]] = {
     "big": big_fleet,
     "history": with_history,
     "masonry": masonry,
+    "deadline": with_deadline,
+    "facade": facade,
 }
 
 
@@ -216,6 +219,100 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         [SetDeadline(task="M2", hours=4)],
     ),
     ("masonry", "Plastering can start 30 min earlier.", [shift("M5", -0.5)]),
+    # --- robots in people's words
+    ("big", "the heavy manipulator is out of action", [count("R4", -1)]),
+    ("big", "both precise manipulators are down", [count("R5", -2)]),
+    ("big", "the bot with the suction cups is broken", [count("R3", -1)]),
+    ("big", "the camera bot died", [count("R7", -1)]),
+    ("big", "the paint robot is out of juice", [count("R6", -1)]),
+    ("case", "we've got a third cargo robot from the rental place", [count("R1", 1)]),
+    ("big", "We're down one sprayer and one cargo robot.", [count("R6", -1), count("R1", -1)]),
+    (
+        "big",
+        "Three cargo robots are out of service.",
+        [RobotDown(robot="R1-1"), RobotDown(robot="R1-2"), RobotDown(robot="R1-3")],
+    ),
+    ("history", "R3-1 is charged again", [RobotUp(robot="R3-1")]),
+    # --- order and overlap
+    ("case", "Start the site inspection only once painting is done", [dep("T13", "T14")]),
+    ("case", "wiring first, then the site inspection", [dep("T12", "T14")]),
+    (
+        "case",
+        "Painting no longer has to wait for the wiring",
+        [RemoveDependency(task="T12", successor="T13")],
+    ),
+    (
+        "case",
+        "Wiring doesn't need the conduit installation anymore.",
+        [RemoveDependency(task="T7", successor="T12")],
+    ),
+    ("case", "drilling is too noisy to run alongside the inspection", [conflict("T6", "T14")]),
+    (
+        "case",
+        "The inspection has to happen after the windows are installed.",
+        [dep("T9", "T14")],
+    ),
+    (
+        "case",
+        "The duct delivery and the window delivery share the only cargo robot.",
+        [conflict("T5", "T3")],
+    ),
+    # --- time
+    ("case", "The site inspection will be a 45-minute job", [dur("T14", 0.75)]),
+    ("case", "It'll take the painters an extra half hour", [dur("T13", 1.5)]),
+    ("case", "the HVAC team can't be here before hour 2", [SetEarliestStart(task="T11", hours=2)]),
+    (
+        "case",
+        "the window delivery got rescheduled to hour 3",
+        [SetEarliestStart(task="T3", hours=3)],
+    ),
+    ("case", "we're pushing the duct framing by 30 min", [shift("T10", 0.5)]),
+    ("case", "bring the site inspection forward by an hour", [shift("T14", -1)]),
+    ("case", "painting has to be wrapped up by hour 7", [SetDeadline(task="T13", hours=7)]),
+    ("deadline", "no deadline for painting anymore", [SetDeadline(task="T13", hours=None)]),
+    ("case", "Please move the inspection to hour 4.", [SetEarliestStart(task="T14", hours=4)]),
+    ("case", "duct framing's gonna take longer, maybe 3 hours total", [dur("T10", 3)]),
+    ("case", "T11 needs 2.5h", [dur("T11", 2.5)]),
+    ("case", "Window installation (both floors) is delayed by 30 minutes.", [shift("T9", 0.5)]),
+    ("case", "The second window frame install takes 2 hours.", [dur("T8.2", 2)]),
+    ("case", "Painting 1h late, inspection 30 min late.", [shift("T13", 1), shift("T14", 0.5)]),
+    ("case", "drilling - 45 min", [dur("T6", 0.75)]),
+    (
+        "case",
+        "Hi both,\n\nA few things from today's coordination call:\n- The duct structural "
+        "materials arrive 45 minutes late.\n- HVAC duct installation will take 3 hours instead of "
+        "2.\n- Please make sure painting does not run at the same time as the site inspection."
+        "\n\nThanks,\nLee",
+        [shift("T4", 0.75), dur("T11", 3), conflict("T13", "T14")],
+    ),
+    (
+        "case",
+        "The painter is off sick. Painting can't start for another 2 hours, and it will "
+        "probably take 1.5 hours once it starts.",
+        [shift("T13", 2), dur("T13", 1.5)],
+    ),
+    # --- a third trade
+    ("facade", "roof tiles delivery is 1h late", [shift("F1", 1)]),
+    ("facade", "laying the roof tiles takes 5 hours", [dur("F3", 5)]),
+    ("facade", "the drone is down", [RobotDown(robot="DR-1")]),
+    (
+        "facade",
+        "sealing the facade joints has to wait for the scaffold inspection",
+        [dep("F6", "F4")],
+    ),
+    (
+        "facade",
+        "facade cleaning and joint sealing can't happen at the same time",
+        [conflict("F5", "F4")],
+    ),
+    ("facade", "one more tile layer arrived", [count("TL", 1)]),
+    ("facade", "the nailing robot NB-1 broke down", [RobotDown(robot="NB-1")]),
+    ("facade", "batten installation: 2.5 hrs", [dur("F2", 2.5)]),
+    (
+        "facade",
+        "the scaffold inspection has to be done by hour 1",
+        [SetDeadline(task="F6", hours=1)],
+    ),
 ]
 
 
@@ -249,7 +346,27 @@ NOTHING: list[tuple[str, str]] = [
     ("case", "The drilling crew asked whether they can start earlier."),
     ("case", "Reminder: the site inspection needs 30 minutes."),
     ("case", "Who is doing the wiring today?"),
+    ("case", "The site's Wi-Fi is down again."),
+    ("case", "Our cargo supplier is late."),
+    ("case", "The inspection robot is doing the walkthrough now."),
+    ("case", "Painting's done!"),
+    ("case", "How many sprayers do we have?"),
 ]
+
+
+ASKED: list[tuple[str, str, str]] = [
+    ("case", "The conduit guys will be about twenty minutes late.", "task"),
+    ("facade", "tiling takes 5 hours", "task"),
+    ("case", "The window task is late by half an hour.", "task"),
+    ("case", "painting will be late, not sure how much", "amount"),
+]
+
+
+@pytest.mark.parametrize(("project", "text", "about"), ASKED)
+def test_messages_that_need_a_question(project: str, text: str, about: str) -> None:
+    result = read(text, project)
+    assert result.changes == []
+    assert [q.about for q in result.questions] == [about]
 
 
 @pytest.mark.parametrize(("project", "text"), NOTHING)

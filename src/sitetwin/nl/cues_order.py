@@ -82,6 +82,14 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|wait|waits|rely|relies)\s+(?:up)?(?:on|for|until)\b"
         ),
     ),
+    # "wiring doesn't need the conduit installation anymore"
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:doesn't|does\s+not|don't|do\s+not|no\s+longer)\s+needs?\b"
+            r"(?=[^;.]{1,60}?\b(?:any\s*more|now|any\s+longer)\b)"
+        ),
+    ),
     Spec(
         Kind.DEP_REMOVE,
         pattern(
@@ -112,6 +120,15 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
     ),
     # --- conflicts: "X and Y can't run at the same time"
+    # "drilling is too noisy to run alongside the inspection"
+    Spec(
+        CON,
+        pattern(
+            r"\btoo\s+(?:noisy|loud|dusty|dirty|dangerous|risky|close|crowded|messy)\s+to\s+"
+            r"(?:run|work|happen|be\s+done|go\s+on|take\s+place)\s+(?:alongside|with|next\s+to"
+            r"|near|during|while|at\s+the\s+same\s+time\s+as)\b"
+        ),
+    ),
     # "please don't schedule the inspection during painting"
     Spec(
         CON,
@@ -155,7 +172,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
         CON,
         pattern(
             r"\b(?:share|shares|sharing|need|needs|use|uses|require|requires|rely\s+on|relies\s+on)"
-            r"\s+(?:the\s+)?(?:same|one|a\s+single|only\s+one)\s+[a-z]+\b"
+            r"\s+(?:the\s+)?(?:same|one|a\s+single|only\s+one|only)\s+[a-z]+\b"
         ),
     ),
     Spec(

@@ -45,6 +45,15 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(D, pattern(r"\bfrom\s+(?:§D|§N)\s+to\s+(?P<v>§D)")),
+    # "gonna take longer, maybe 3 hours total": the new total
+    Spec(
+        D,
+        pattern(
+            r"\b(?:take|takes|taking|last|lasts|need|needs)\s+(?:a\s+bit\s+|much\s+)?longer\b[,\s-]*"
+            r"(?:(?:maybe|probably|about|around|roughly|like|so|say|i\s+think)[,\s]+)*(?P<v>§D)"
+            r"\s+(?:total|in\s+total|overall|altogether|all\s+in)\b"
+        ),
+    ),
     # "wiring 3h not 2", "painting: 90 min, not 60"
     Spec(
         D,
@@ -179,8 +188,9 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         S,
         pattern(
-            r"\b(?:delay|delays|delayed|postpone|postpones|postponed|push|pushes|pushed|shift"
-            r"|shifts|shifted)\s+[a-z0-9' .-]{1,60}?\s+(?:back\s+|later\s+)?by\s+§H(?P<v>§D)"
+            r"\b(?:delay|delays|delayed|delaying|postpone|postpones|postponed|postponing|push"
+            r"|pushes|pushed|pushing|shift|shifts|shifted|shifting)\s+[a-z0-9' .-]{1,60}?\s+"
+            r"(?:back\s+|later\s+)?by\s+§H(?P<v>§D)"
         ),
     ),
     Spec(
@@ -242,6 +252,13 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"(?:\s+back)?\s+(?:to|until|till)\s+(?P<v>§TP)"
         ),
     ),
+    Spec(
+        E,
+        pattern(
+            r"\b(?:move|push|postpone|delay|reschedule|shift|defer|put\s+off)\s+"
+            r"(?:[a-z0-9.'-]+\s+){1,5}?(?:back\s+)?(?:to|until|till)\s+(?P<v>§TP)"
+        ),
+    ),
     Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
     Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
     Spec(
@@ -280,6 +297,7 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"|deadline\s+(?:for\s+[a-z0-9' .-]{1,40}?\s+)?(?:(?:is|has\s+been|was|got)\s+)?"
             r"(?:lifted|removed|dropped|cancel+ed|waived|gone|scrapped)"
             r"|(?:has|have)\s+no\s+deadline|without\s+(?:a\s+)?deadline"
+            r"|no\s+(?:more\s+|longer\s+a\s+)?deadline(?=[^;.]{0,50}?\b(?:any\s*more|now|longer)\b)"
             r"|(?:lift|remove|drop|cancel|scrap|waive)\s+the\s+deadline)\b"
         ),
     ),

@@ -96,7 +96,12 @@ _SUBJECT_KINDS = frozenset(
     }
 )
 _WORK = frozenset(
-    canon(w) for w in re.findall(r"\w+", "task job work activity step phase operation crew team")
+    canon(w)
+    for w in re.findall(
+        r"\w+",
+        "task job work activity step phase operation crew team guys people worker workers "
+        "installer installers fitter fitters staff men sub subs subcontractor subcontractors",
+    )
 )
 """Words that make a mention name work, not material ("the window *task* is late")."""
 _LATE_KINDS = frozenset({Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.EARLIEST})
@@ -523,6 +528,11 @@ class _Reader:
             if not _COORDINATION.match(self.text[r.end : group[0].start]):
                 break
             group.insert(0, r)
+        if not before:  # "we're down one sprayer and one cargo robot"
+            for r in after[1:]:
+                if not _COORDINATION.match(self.text[group[-1].end : r.start]):
+                    break
+                group.append(r)
         span = self._span((cue.start, cue.end), *[(r.start, r.end) for r in group])
         for r in group:
             key = ("robot", str(r.start))
@@ -585,13 +595,25 @@ class _Reader:
             self.ask(f"How many {label} robots?", span, [rt], "amount")
             return
         delta = -n if cue.kind is Kind.ROBOT_DOWN else n
-        definite = count is None and not mention.plural  # "the sprayer", not "one of the"
-        if delta < 0 and definite and self._down_instead(rt, n, span, conf):
+        # "the sprayer", "all three cargo robots" - but "one of the spray robots" says there
+        # are more of them than the project has: that is asked, not changed.
+        said = self.text[mention.start : mention.end]
+        partitive = bool(re.search(r"\bof\s+(?:the|our|these|those|its|their)\b", said))
+        if delta < 0 and not partitive and self._down_instead(rt, n, span, conf):
             return
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
 
+    def _about_type(self, item: Draft | Clarification, rt: str) -> bool:
+        if not isinstance(item, Draft):
+            return False
+        c = item.change
+        if isinstance(c, RobotCount):
+            return c.robot_type == rt
+        robot = self.project.robot_by_id.get(c.robot) if isinstance(c, RobotDown) else None
+        return robot is not None and robot.type == rt
+
     def _down_instead(self, rt: str, n: int, span: tuple[int, int], conf: float) -> bool:
-        """ "The sprayer is down" when it is the only one: that robot is down, the fleet stays.
+        """With one sprayer, "the sprayer is down" means that robot: the fleet stays as it is.
 
         A smaller fleet would leave a task nobody can do (the project refuses it); a robot
         out of service is a state the planner reports on instead.
@@ -603,6 +625,8 @@ class _Reader:
         ]
         if len(up) < n or problem(self.project, RobotCount(robot_type=rt, delta=-n)) is None:
             return False
+        if any(self._about_type(item, rt) for item in self.out):
+            return False  # counts said before this one: the total is asked about, not guessed
         for rid in up[:n]:
             self.emit(RobotDown(robot=rid), span, conf)
         return True
