@@ -28,6 +28,7 @@ from sitetwin.nl.text import Token, canon, tokenize
 __all__ = ["ROBOT_WORDS", "Group", "LinkIndex", "Word", "canons_of", "words_of"]
 
 _FUZZY_CUTOFF = 82.0
+_LOOKUPS = 50_000
 ROBOT_WORDS = ("robot", "bot")
 
 
@@ -89,6 +90,8 @@ class LinkIndex:
 
     def __init__(self, project: Project) -> None:
         self.project = project
+        self._lookups: dict[str, tuple[tuple[str, ...], float] | None] = {}
+        """Word -> its catalogue words and match score; words repeat, fuzzy search is slow."""
         self._groups: dict[str, Group] = {}
         self._group_of: dict[str, str] = {}
         self._build_tasks()
@@ -243,10 +246,18 @@ class LinkIndex:
     def _word(self, token: Token) -> Word | None:
         """What catalogue words a token stands for: exactly, as a compound, or as a typo."""
         w = token.text
+        if w not in self._lookups:
+            if len(self._lookups) > _LOOKUPS:
+                self._lookups.clear()
+            self._lookups[w] = self._lookup(w)
+        found = self._lookups[w]
+        return None if found is None else Word(token, found[0], found[1])
+
+    def _lookup(self, w: str) -> tuple[tuple[str, ...], float] | None:
         if w in GAP_WORDS or w.isdigit():
             return None
         if known := self._known(w):
-            return Word(token, known, 1.0)
+            return known, 1.0
         if len(w) < 4 or w in NOT_TYPOS:
             return None
         hit = process.extractOne(
@@ -254,8 +265,7 @@ class LinkIndex:
         )
         if hit is None or hit[0][0] != w[0]:
             return None
-        known = self._known(hit[0]) or (self._surfaces[hit[0]],)
-        return Word(token, known, round(hit[1] / 100, 3))
+        return self._known(hit[0]) or (self._surfaces[hit[0]],), round(hit[1] / 100, 3)
 
     def _words_in(
         self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]

@@ -102,11 +102,18 @@ class RobotLinks(LinkIndex):
     ) -> list[RobotMention]:
         """Robot type names and aliases; the longest name wins, equal names stay open."""
         out: list[RobotMention] = []
+        by_first: dict[str, list[tuple[tuple[str, ...], str]]] = {}
+        for variant, rt in self._type_names:
+            by_first.setdefault(variant[0], []).append((variant, rt))
         i = 0
         while i < len(words):
             hits: dict[str, float] = {}
             longest = 0
-            for variant, rt in self._type_names:
+            first = words[i][1]
+            starting = (
+                [] if first is None else [v for c in first.canons for v in by_first.get(c, ())]
+            )
+            for variant, rt in starting:
                 if (variant[-1] in self._heads) == headless:
                     continue
                 n = len(variant)

@@ -32,7 +32,7 @@ from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.lexicon import GENERIC
-from sitetwin.nl.linking import Linker, RobotMention, TaskMention
+from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
@@ -146,7 +146,7 @@ class _Reader:
 
     def __post_init__(self) -> None:
         self.text = normalise(self.original)
-        self.linker = Linker(self.project)
+        self.linker = linker_for(self.project)
         self._verb_canons = frozenset(canon(v) for v in self.linker.task_verbs)
 
     # ------------------------------------------------------------------------ outputs
