@@ -7,12 +7,14 @@ from pathlib import Path
 
 import pytest
 import sqlalchemy as sa
+from alembic.config import Config
+from alembic.script import ScriptDirectory
 
 from sitetwin.errors import InvalidValueError
 from sitetwin.fleet.adapter import RobotStatus
 from sitetwin.twin.errors import StoreError
 from sitetwin.twin.events import RobotStatusChanged, TaskProgress
-from sitetwin.twin.store import DEFAULT_URL, ENV_URL, EventStore, database_url
+from sitetwin.twin.store import DEFAULT_URL, ENV_URL, MIGRATIONS, EventStore, database_url
 
 
 def status(robot: str = "R1-1", battery: float = 1.0) -> RobotStatusChanged:
@@ -97,7 +99,16 @@ def test_opening_twice_migrates_once(db_url: str) -> None:
         assert two.last_revision("a") == 1
         with two.engine.connect() as conn:
             versions = conn.execute(sa.text("SELECT version_num FROM twin_alembic_version"))
-            assert [v for (v,) in versions] == ["0001"]
+            assert [v for (v,) in versions] == [head()]
+
+
+def head() -> str:
+    """The newest migration in the package (others may add theirs after ours)."""
+    cfg = Config()
+    cfg.set_main_option("script_location", str(MIGRATIONS))
+    cfg.set_main_option("path_separator", "os")
+    (only,) = ScriptDirectory.from_config(cfg).get_heads()
+    return str(only)
 
 
 def test_sqlite_runs_in_wal_mode(tmp_path: Path) -> None:

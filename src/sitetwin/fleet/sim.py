@@ -263,9 +263,15 @@ class SimFleet:
             self._advance(self._paced_now())
 
     def _advance(self, t: float) -> None:
-        """Process every event before ``t``; the clock then reads ``t``."""
-        if t > self.env.now + _EPS:
-            self.env.run(until=t)
+        """Process every event up to ``t``; the clock then reads ``t``.
+
+        (Not ``env.run(until=t)``: that leaves a marker event at ``t`` in the queue.)
+        """
+        if t <= self.env.now + _EPS:
+            return
+        mark = self.env.timeout(t - self.env.now)
+        while not mark.processed:
+            self.env.step()
 
     def _next_virtual(self, until: float | None) -> RobotReport | None:
         while True:

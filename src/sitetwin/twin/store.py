@@ -34,6 +34,7 @@ from sitetwin.twin.events import Event, EventData, event_data_adapter
 __all__ = [
     "DEFAULT_URL",
     "ENV_URL",
+    "MIGRATIONS",
     "Appended",
     "EventStore",
     "check_site_id",
