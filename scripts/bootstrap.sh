@@ -31,3 +31,11 @@ if [ ! -x .venv/bin/python ]; then
     "$PY" -m venv .venv 2>/dev/null || { apt_install python3-venv; rm -rf .venv; "$PY" -m venv .venv; }
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -c requirements.lock -e '.[dev,bim,llm]'
+# The twin's tests start a throw-away PostgreSQL server: they need Debian's server binaries.
+if ! ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 && ! command -v initdb >/dev/null 2>&1; then
+    if [ "$(id -u)" -eq 0 ]; then
+        apt_install postgresql
+    else
+        echo "bootstrap: the twin's PostgreSQL tests need Debian's postgresql (apt-get install postgresql)" >&2
+    fi
+fi
