@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import sys
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
 
@@ -216,6 +217,151 @@ def check_cmd(
         out.print(f"{len(violations)} violation(s)", markup=False)
         raise typer.Exit(EXIT_INFEASIBLE)
     out.print(f"ok: {len(plan.tasks)} tasks, makespan {plan.makespan_hours:g} h", markup=False)
+
+
+class FleetKind(StrEnum):
+    sim = "sim"
+    vda5050 = "vda5050"
+
+
+def _speed(text: str) -> float | None:
+    if text in ("max", "inf"):
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        _fail(f"--speed: {text!r} is not a number or 'max'")
+    if value <= 0:
+        _fail("--speed: must be positive, or 'max'")
+    return value
+
+
+DbOpt = Annotated[
+    str | None, typer.Option("--db", help="Database URL (default $SITETWIN_DATABASE_URL).")
+]
+
+
+@app.command("serve")
+def serve_cmd(
+    project: Annotated[
+        str | None,
+        typer.Option(help="Project file, or 'paper'; not needed to resume a site in --db."),
+    ] = None,
+    fleet: Annotated[FleetKind, typer.Option(help="Simulated robots or VDA 5050.")] = (
+        FleetKind.sim
+    ),
+    speed: Annotated[str, typer.Option(help="Site hours per real hour, or 'max'.")] = "60",
+    db: DbOpt = None,
+    port: Annotated[int, typer.Option(min=0, max=65535)] = 8000,
+    host: Annotated[str, typer.Option()] = "127.0.0.1",
+    scenario: Annotated[
+        Path | None, typer.Option(help="Scripted disruptions (YAML) for the simulation.")
+    ] = None,
+    broker: Annotated[str | None, typer.Option(help="mqtt://HOST:PORT (VDA 5050).")] = None,
+    site: Annotated[str, typer.Option(help="Site id.")] = "default",
+    seed: Annotated[int, typer.Option(help="Seed of the simulation.")] = 0,
+    bim_model: Annotated[Path | None, typer.Option(help="The site's IFC model.")] = None,
+    bim_links: Annotated[Path | None, typer.Option(help="Its task links (.bim.json).")] = None,
+    time_limit: TimeLimitOpt = 10.0,
+    workers: WorkersOpt = 2,
+    duplicate_rate: Annotated[
+        float, typer.Option(help="Simulation: share of reports delivered twice (testing).")
+    ] = 0.0,
+) -> None:
+    """Serve the twin's API: REST, live event stream, bearer tokens (sitetwin token create)."""
+    from sitetwin.api import Runtime
+    from sitetwin.api.serve import load_site_project, run_server, site_config
+    from sitetwin.twin.orchestrator import TwinOptions
+
+    config = site_config(
+        site,
+        fleet=fleet.value,
+        speed=_speed(speed),
+        seed=seed,
+        scenario=scenario,
+        broker=broker,
+        bim_model=bim_model,
+        bim_links=bim_links,
+        duplicate_rate=duplicate_rate,
+    )
+    options = TwinOptions(solve=_options(time_limit, workers, 0, False, 1.0))
+    runtime = Runtime(db, options=options, boot=[(config, load_site_project(project))])
+    run_server(runtime, host, port)
+
+
+@app.command("demo")
+def demo_cmd(
+    port: Annotated[int, typer.Option(min=0, max=65535)] = 8000,
+    host: Annotated[str, typer.Option()] = "127.0.0.1",
+    db: Annotated[
+        str | None, typer.Option("--db", help="Database URL (default: a fresh temporary one).")
+    ] = None,
+    speed: Annotated[str, typer.Option(help="Site hours per real hour, or 'max'.")] = "60",
+) -> None:
+    """The paper's case study served live: simulated fleet at 60x, scripted disruptions."""
+    from sitetwin.api.demo import run_demo
+
+    run_demo(host, port, db, _speed(speed), say=lambda line: out.print(line, markup=False))
+
+
+class RoleChoice(StrEnum):
+    viewer = "viewer"
+    operator = "operator"
+    admin = "admin"
+
+
+token_app = typer.Typer(help="API tokens: create (printed once, stored as a hash), list, revoke.")
+app.add_typer(token_app, name="token")
+
+
+@token_app.command("create")
+def token_create_cmd(
+    role: Annotated[RoleChoice, typer.Option(help="viewer, operator or admin.")],
+    db: DbOpt = None,
+    name: Annotated[str, typer.Option(help="Who or what it is for.")] = "",
+    site: Annotated[
+        list[str] | None, typer.Option(help="Limit it to this site (repeatable).")
+    ] = None,
+) -> None:
+    """Print a new token; only its hash is stored (in the event store's database)."""
+    from sitetwin.api.auth import Role, TokenStore
+    from sitetwin.twin.store import EventStore
+
+    with EventStore(db) as store:
+        issued = TokenStore(store.engine).create(Role(role.value), name, site or None)
+    out.print(issued.token, markup=False)
+
+
+@token_app.command("list")
+def token_list_cmd(db: DbOpt = None, as_json: JsonOpt = False) -> None:
+    """Every token: id, role, name, sites, created, revoked (never the secret)."""
+    from sitetwin.api.auth import TokenStore
+    from sitetwin.twin.store import EventStore
+
+    with EventStore(db) as store:
+        infos = TokenStore(store.engine).list()
+    if as_json:
+        out.print_json(json.dumps([i.model_dump(mode="json") for i in infos]))
+        return
+    for i in infos:
+        sites = ",".join(i.sites) if i.sites is not None else "*"
+        revoked = f" revoked {i.revoked_at:%Y-%m-%d %H:%M}" if i.revoked_at else ""
+        out.print(f"{i.id} {i.role.value} {sites} {i.name!r}{revoked}", markup=False)
+
+
+@token_app.command("revoke")
+def token_revoke_cmd(
+    token_id: Annotated[str, typer.Argument(help="The token's id (token list).")],
+    db: DbOpt = None,
+) -> None:
+    """Revoke a token at once."""
+    from sitetwin.api.auth import TokenStore
+    from sitetwin.twin.store import EventStore
+
+    with EventStore(db) as store:
+        if not TokenStore(store.engine).revoke(token_id):
+            _fail(f"unknown token {token_id!r}")
+    out.print(f"revoked {token_id}", markup=False)
 
 
 @app.command("version")

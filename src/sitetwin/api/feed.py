@@ -1,0 +1,78 @@
+"""One reader of a site's log that fans every new event out to the connected streams.
+
+Each stream subscribes first, then catches up from the database, then takes live events
+from its queue, skipping what it has sent: so it misses nothing and repeats nothing. A
+stream that falls too far behind is told to catch up from the database again.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+from dataclasses import dataclass
+
+from sitetwin.twin.events import Event
+from sitetwin.twin.orchestrator import Site
+
+__all__ = ["Feed", "Outgoing", "outgoing"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True, slots=True)
+class Outgoing:
+    """An event as a stream sends it: encoded once, shared by every client."""
+
+    revision: int
+    type: str
+    data: str
+
+
+LAGGING = Outgoing(revision=-1, type="", data="")
+"""Put in a queue that overflowed: the stream reads the log again."""
+
+
+def outgoing(event: Event) -> Outgoing:
+    return Outgoing(revision=event.revision, type=event.type, data=event.model_dump_json())
+
+
+class Feed:
+    def __init__(self, site: Site, queue_size: int = 10_000) -> None:
+        self.site = site
+        self.queue_size = queue_size
+        self._queues: set[asyncio.Queue[Outgoing]] = set()
+        self._task: asyncio.Task[None] | None = None
+
+    def start(self) -> None:
+        self._task = asyncio.create_task(self._pump(self.site.state.revision))
+
+    async def _pump(self, since: int) -> None:
+        async for event in self.site.follow(since=since):
+            item = outgoing(event)
+            for q in list(self._queues):
+                try:
+                    q.put_nowait(item)
+                except asyncio.QueueFull:
+                    while not q.empty():
+                        q.get_nowait()
+                    q.put_nowait(LAGGING)
+
+    def subscribe(self) -> asyncio.Queue[Outgoing]:
+        q: asyncio.Queue[Outgoing] = asyncio.Queue(self.queue_size)
+        self._queues.add(q)
+        return q
+
+    def unsubscribe(self, q: asyncio.Queue[Outgoing]) -> None:
+        self._queues.discard(q)
+
+    @property
+    def clients(self) -> int:
+        return len(self._queues)
+
+    async def close(self) -> None:
+        if self._task is not None:
+            self._task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._task
+            self._task = None

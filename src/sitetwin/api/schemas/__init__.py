@@ -1,0 +1,1 @@
+"""Request and response bodies, in families: ``*Create`` comes in, ``*Public`` goes out."""

@@ -1,0 +1,101 @@
+"""Run the API with uvicorn: ``sitetwin serve`` and ``sitetwin demo`` are thin over this."""
+
+from __future__ import annotations
+
+import logging
+import socket
+from collections.abc import Callable
+from pathlib import Path
+
+import uvicorn
+
+from sitetwin.api.app import create_app
+from sitetwin.api.config import ApiSettings
+from sitetwin.api.registry import BimConfig, FleetConfig, SiteConfig
+from sitetwin.api.runtime import Runtime
+from sitetwin.domain import load_project, paper_case_study
+from sitetwin.domain.models import Project
+from sitetwin.fleet.scenario import Scenario, load_scenario
+
+__all__ = ["Server", "load_site_project", "run_server", "site_config"]
+
+
+def load_site_project(spec: str | None) -> Project | None:
+    """``paper`` (the built-in case study), a project file, or None (resume from the log)."""
+    if spec is None:
+        return None
+    return paper_case_study() if spec == "paper" else load_project(spec)
+
+
+def site_config(
+    site: str,
+    *,
+    fleet: str = "sim",
+    speed: float | None = 60.0,
+    seed: int = 0,
+    scenario: Path | None = None,
+    broker: str | None = None,
+    bim_model: Path | None = None,
+    bim_links: Path | None = None,
+    duplicate_rate: float = 0.0,
+    late_rate: float = 0.0,
+) -> SiteConfig:
+    """A site's configuration from command-line values (files are read here)."""
+    return SiteConfig.model_validate(
+        {
+            "id": site,
+            "fleet": FleetConfig.model_validate(
+                {
+                    "kind": fleet,
+                    "speed": speed,
+                    "seed": seed,
+                    "scenario": load_scenario(scenario) if scenario else Scenario(),
+                    "broker": broker,
+                    "duplicate_rate": duplicate_rate,
+                    "late_rate": late_rate,
+                }
+            ),
+            "bim": BimConfig(
+                model=str(bim_model.resolve()),
+                links=str(bim_links.resolve()) if bim_links else None,
+            )
+            if bim_model
+            else None,
+        }
+    )
+
+
+class Server(uvicorn.Server):
+    """uvicorn's server, telling ``on_ready`` once it listens."""
+
+    def __init__(self, config: uvicorn.Config, on_ready: Callable[[], None] | None = None):
+        super().__init__(config)
+        self.on_ready = on_ready
+
+    async def startup(self, sockets: list[socket.socket] | None = None) -> None:
+        await super().startup(sockets)
+        if self.started and self.on_ready is not None:
+            self.on_ready()
+
+
+def run_server(
+    runtime: Runtime,
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    *,
+    settings: ApiSettings | None = None,
+    on_ready: Callable[[], None] | None = None,
+    log_level: str = "info",
+) -> None:
+    """Serve until SIGINT/SIGTERM; the sites stop and the store closes on the way out."""
+    logging.basicConfig(level=log_level.upper(), format="%(levelname)s %(name)s: %(message)s")
+    config = uvicorn.Config(
+        create_app(runtime, settings),
+        host=host,
+        port=port,
+        log_level=log_level,
+        timeout_graceful_shutdown=3,
+        access_log=False,
+        server_header=False,
+    )
+    Server(config, on_ready).run()
