@@ -17,10 +17,12 @@ from pydantic import ValidationError
 from rich.console import Console
 from rich.table import Table
 
+from sitetwin.bench.external.commands import fjsp_cmd, mspsp_cmd, psplib_cmd
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
 from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
 from sitetwin.bench.report import ReportInfo, write_reports
+from sitetwin.bench.scale import scale_cmd
 from sitetwin.bench.solvers import SOLVERS
 from sitetwin.bench.stats import summarize
 from sitetwin.solver import SolveOptions
@@ -234,3 +236,9 @@ def narratives_cmd(
         table.add_row(f"{model_name} (paper)", "paper's", *(f"{v:.1f}%" for v in figures), "")
     (out if out.is_terminal else Console(highlight=False, width=120, file=out.file)).print(table)
     out.print("wrote " + ", ".join(str(p) for p in written), markup=False, soft_wrap=True)
+
+
+bench_app.command("psplib")(psplib_cmd)
+bench_app.command("mspsp")(mspsp_cmd)
+bench_app.command("fjsp")(fjsp_cmd)
+bench_app.command("scale")(scale_cmd)

@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
+from typing import Any
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
@@ -80,6 +81,8 @@ class _Solved:
     figures: Figures | None
     plan: Plan | None
     failures: list[str]
+    meta: dict[str, Any] = field(default_factory=dict)
+    """Measurements a solve function adds to its result's ``meta`` (e.g. the scale bench)."""
 
 
 def _solve(solver: Solver, problem: Problem, config: RunConfig) -> _Solved:
@@ -95,12 +98,14 @@ def _solve(solver: Solver, problem: Problem, config: RunConfig) -> _Solved:
     except Exception as e:
         violations = [f"[check] the checker raised {type(e).__name__}: {e}"]
     fig = Figures.of(solver.name, result, violations)
+    extra = getattr(result, "meta", None)
+    meta = dict(extra) if isinstance(extra, dict) else {}
     failures = []
     if violations:
         failures.append(f"{solver.name}: plan breaks {len(violations)} rule(s): {violations[0]}")
     if problem.feasible and fig.status == "infeasible":
         failures.append(f"{solver.name}: infeasible, but the problem is feasible: {fig.message}")
-    return _Solved(fig, result.plan, failures)
+    return _Solved(fig, result.plan, failures, meta)
 
 
 def _close(a: float, b: float) -> bool:
@@ -161,7 +166,7 @@ def run_case(case: Case, config: RunConfig) -> Record:
         known_objective=known,
         gap_to_known=gap_to_known,
         failures=failures,
-        meta=problem.meta,
+        meta={**problem.meta, **{k: v for s in solved for k, v in s.meta.items()}},
         artifacts=_artifacts(problem, config, solved) if failures or config.keep_plans else None,
     )
 
