@@ -117,15 +117,11 @@ def end_sum_bounds(inst: Instance) -> list[EndSumBound]:
     for members, machines in _groups(inst):
         ids = sorted(members)
         trivial = sum(head[t] + _shortest(inst, t) for t in ids)
-        exact = (
-            _one_machine(inst, ids, head) if machines == 1 and len(ids) <= MAX_DP_TASKS else None
+        value = _parallel_machines(
+            [_shortest(inst, t) for t in ids], min(head[t] for t in ids), machines
         )
-        if exact is not None:
-            value = exact
-        else:
-            value = _parallel_machines(
-                [_shortest(inst, t) for t in ids], min(head[t] for t in ids), machines
-            )
+        if len(ids) <= MAX_DP_TASKS and (dp := _prefix_dp(inst, ids, head, machines)):
+            value = max(value, dp)
         if value > trivial:
             out.append(EndSumBound(tuple(ids), value))
     return out
@@ -142,9 +138,14 @@ def _parallel_machines(durations: Iterable[int], start: int, machines: int) -> i
     return total
 
 
-def _one_machine(inst: Instance, ids: list[str], head: dict[str, int]) -> int | None:
-    """Least sum of prefix makespans over all precedence-feasible orders (subset DP);
-    None when the group has too many precedence ideals to enumerate quickly."""
+def _prefix_dp(inst: Instance, ids: list[str], head: dict[str, int], machines: int) -> int | None:
+    """Least sum of prefix makespan bounds over all precedence-feasible completion orders.
+
+    In any schedule the first k tasks to finish form a precedence ideal, and the k-th end is
+    at least that ideal's least makespan on the group's machines (exact for one machine,
+    an energy bound for several). A subset DP over ideals takes the best order. None when
+    the group has too many ideals to enumerate quickly.
+    """
     index = {t: k for k, t in enumerate(ids)}
     n = len(ids)
     dur = [_shortest(inst, t) for t in ids]
@@ -156,11 +157,20 @@ def _one_machine(inst: Instance, ids: list[str], head: dict[str, int]) -> int | 
                 preds[index[t]] |= 1 << index[p]
 
     def makespan(mask: int) -> int:
-        """Least makespan of ``mask``: earliest head first (heads respect precedences)."""
-        time = 0
-        for k in sorted((k for k in range(n) if mask >> k & 1), key=lambda k: rel[k]):
-            time = max(time, rel[k]) + dur[k]
-        return time
+        """A lower bound on the makespan of ``mask``; exact (earliest head first) on one
+        machine, else max over release thresholds t of t + (work released from t) / machines."""
+        members = sorted((k for k in range(n) if mask >> k & 1), key=lambda k: rel[k])
+        if machines == 1:
+            time = 0
+            for k in members:
+                time = max(time, rel[k]) + dur[k]
+            return time
+        best = max(rel[k] + dur[k] for k in members)
+        work = 0
+        for k in reversed(members):
+            work += dur[k]
+            best = max(best, rel[k] - (-work // machines))
+        return best
 
     best: dict[int, int] = {0: 0}
     for _ in range(n):
