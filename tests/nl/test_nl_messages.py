@@ -291,6 +291,59 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "probably take 1.5 hours once it starts.",
         [shift("T13", 2), dur("T13", 1.5)],
     ),
+    # --- shouted, misspelt, abbreviated, listed, asked politely
+    ("case", "R2-1 DOWN. PAINTING +1H.", [RobotDown(robot="R2-1"), shift("T13", 1)]),
+    ("case", "WIRING DELAYED 30 MIN", [shift("T12", 0.5)]),
+    ("case", "Painting delayd by an hour", [shift("T13", 1)]),
+    ("case", "the HVAC duct instalation is postponned by 2 hours", [shift("T11", 2)]),
+    ("case", "windw installation takes 45 mins now", [dur("T9", 0.75)]),
+    ("case", "Can you push painting back an hour?", [shift("T13", 1)]),
+    (
+        "case",
+        "Could you please schedule the inspection after the HVAC duct installation?",
+        [dep("T11", "T14")],
+    ),
+    (
+        "case",
+        "Updates:\n- drilling: 1.5 hrs\n- wiring: +30 min\n- R1-2 out of service",
+        [dur("T6", 1.5), shift("T12", 0.5), RobotDown(robot="R1-2")],
+    ),
+    (
+        "case",
+        "Morning! Weather's great. Drilling crew arrived late, they're about 45 mins behind. "
+        "Otherwise all good.",
+        [shift("T6", 0.75)],
+    ),
+    ("case", "approx 3 hrs for the HVAC duct install b/c of the bends", [dur("T11", 3)]),
+    ("case", "painting needs to wait on the site inspection ASAP", [dep("T14", "T13")]),
+    ("case", "The inspection w/ the camera robot will take an hour.", [dur("T14", 1)]),
+    (
+        "case",
+        "Hi Jen - the wiring sub just told me they need 3 hrs instead of 2. Also, the painter "
+        "can't come till hour 4. Cheers",
+        [dur("T12", 3), SetEarliestStart(task="T13", hours=4)],
+    ),
+    (
+        "case",
+        "Sorry for the late notice: moving the electrical conduit will take 30 minutes, not 15.",
+        [dur("T1", 0.5)],
+    ),
+    ("case", "drilling done in 1h (was 30 min)", [dur("T6", 1)]),
+    ("case", "The site inspection can be moved up 15 minutes.", [shift("T14", -0.25)]),
+    (
+        "case",
+        "We will need an extra 20 minutes for the window frame installation.",
+        [dur("T8", 4 / 3)],
+    ),
+    (
+        "case",
+        "The drill team is running 10 min behind schedule, and wiring is on time.",
+        [shift("T6", 1 / 6)],
+    ),
+    ("case", "painting and drilling at the same time is a no-go", [conflict("T13", "T6")]),
+    ("case", "3 hours for the duct framing", [dur("T10", 3)]),
+    ("case", "wiring 2h -> 3h", [dur("T12", 3)]),
+    ("case", "Install the HVAC duct only after the inspection.", [dep("T14", "T11")]),
     # --- a third trade
     ("facade", "roof tiles delivery is 1h late", [shift("F1", 1)]),
     ("facade", "laying the roof tiles takes 5 hours", [dur("F3", 5)]),
@@ -351,6 +404,14 @@ NOTHING: list[tuple[str, str]] = [
     ("case", "The inspection robot is doing the walkthrough now."),
     ("case", "Painting's done!"),
     ("case", "How many sprayers do we have?"),
+    ("case", "Can we get the inspection done by hour 2?"),
+    ("case", "The conduit installation crew is waiting for the drilling to finish - as planned."),
+    ("case", "Note to self: check painting tomorrow."),
+    ("case", "The owner will visit at hour 3."),
+    ("case", "We need one more sprayer robot."),
+    ("case", "Two inspection robots are coming tomorrow."),
+    ("case", "Window installation is 50% done."),
+    ("case", "approx 2 hrs for the HVAC duct install, as planned"),
 ]
 
 
@@ -359,6 +420,7 @@ ASKED: list[tuple[str, str, str]] = [
     ("facade", "tiling takes 5 hours", "task"),
     ("case", "The window task is late by half an hour.", "task"),
     ("case", "painting will be late, not sure how much", "amount"),
+    ("case", "Painting starts at 2 pm now.", "time"),
 ]
 
 

@@ -20,9 +20,13 @@ _CONNECTORS = (
     r"|\bfurthermore\b|\bmeanwhile\b|\bin\s+addition\b|\bon\s+top\s+of\s+that\b"
     r"|\bapart\s+from\s+that\b|\bon\s+the\s+other\s+hand\b|\bwhereas\b|\bbut\b|\bwhile\b|\bwhilst\b"
 )
-_SPLIT_RE = re.compile(rf"(?P<end>{_SENTENCE_END})|(?P<semi>;(?=\s|$))|(?P<conn>{_CONNECTORS})")
+_LINE = r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
+"""A blank line, or a line break before a list item: emails and lists are made of them."""
+_SPLIT_RE = re.compile(
+    rf"(?P<end>{_SENTENCE_END}|{_LINE})|(?P<semi>;(?=\s|$))|(?P<conn>{_CONNECTORS})"
+)
 _NEGATION_RE = re.compile(r"\b(?:not|never|no|cannot|mustn|nor)\b|n't\b")
-_TRIM = " \t\r\n,.;:!?-\"'()"
+_TRIM = " \t\r\n,.;:!?-*>\u2022\"'()"
 _LEADING_RE = re.compile(r"^(?:(?:and|also|so|then|plus|but|yet|too|now)\b[\s,]*)+")
 
 

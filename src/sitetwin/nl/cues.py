@@ -14,9 +14,17 @@ from sitetwin.nl.cue_base import VAGUE, Cue, Kind, Spec
 from sitetwin.nl.cues_order import ORDER_SPECS
 from sitetwin.nl.cues_robots import ROBOT_SPECS
 from sitetwin.nl.cues_time import TIME_SPECS
-from sitetwin.nl.numbers import parse_duration, parse_factor, parse_timepoint
+from sitetwin.nl.numbers import (
+    COUNT,
+    DURATION,
+    FACTOR,
+    TIMEPOINT,
+    parse_duration,
+    parse_factor,
+    parse_timepoint,
+)
 
-__all__ = ["Cue", "Kind", "find_cues"]
+__all__ = ["Cue", "Kind", "cue_words", "find_cues"]
 
 _SPECS: tuple[Spec, ...] = (*TIME_SPECS, *ORDER_SPECS, *ROBOT_SPECS)
 _PRIORITY = {id(spec): i for i, spec in enumerate(_SPECS)}
@@ -94,3 +102,12 @@ def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
             chosen.append(cue)
     chosen.sort(key=lambda c: c.start)
     return chosen
+
+
+def cue_words() -> frozenset[str]:
+    """Every word the cue patterns and the number grammar spell out (for ``spelling``)."""
+    sources = [spec.pattern.pattern for spec in _SPECS] + [DURATION, FACTOR, TIMEPOINT, COUNT]
+    words: set[str] = set()
+    for src in sources:
+        words.update(re.findall(r"[a-z]{3,}", re.sub(r"\\[a-zA-Z]", " ", src)))
+    return frozenset(words)

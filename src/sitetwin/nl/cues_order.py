@@ -129,6 +129,15 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|near|during|while|at\s+the\s+same\s+time\s+as)\b"
         ),
     ),
+    # "painting and drilling at the same time is a no-go"
+    Spec(
+        CON,
+        pattern(
+            rf"{TOGETHER}\s+(?:is|are|would\s+be|will\s+be)\s+(?:a\s+no-?go|not\s+(?:allowed"
+            r"|possible|ok|okay|an\s+option|permitted|safe)|forbidden|impossible|unsafe"
+            r"|dangerous|out\s+of\s+the\s+question)\b"
+        ),
+    ),
     # "please don't schedule the inspection during painting"
     Spec(
         CON,

@@ -54,6 +54,15 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"\s+(?:total|in\s+total|overall|altogether|all\s+in)\b"
         ),
     ),
+    # "wiring 2h -> 3h", "drilling 1h (was 30 min)"
+    Spec(D, pattern(r"(?:§D|§N)\s*(?:->|=>|\u2192)\s*(?P<v>§D)")),
+    Spec(
+        D,
+        pattern(
+            r"(?P<v>§D)\s*\(\s*(?:was|not|instead\s+of|planned|previously|before)\s*:?\s*"
+            r"(?:§D|§N)(?:\s*\))?"
+        ),
+    ),
     # "wiring 3h not 2", "painting: 90 min, not 60"
     Spec(
         D,
@@ -190,7 +199,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:delay|delays|delayed|delaying|postpone|postpones|postponed|postponing|push"
             r"|pushes|pushed|pushing|shift|shifts|shifted|shifting)\s+[a-z0-9' .-]{1,60}?\s+"
-            r"(?:back\s+|later\s+)?by\s+§H(?P<v>§D)"
+            r"(?:(?:back\s+|later\s+)?by|back|later)\s+§H(?P<v>§D)"
         ),
     ),
     Spec(
@@ -205,7 +214,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"\b(?:brought\s+forward|moved\s+(?:up|forward)|pulled\s+forward|advanced"
-            r"|ahead(?:\s+of\s+schedule)?|earlier|early|sooner)\s+by\s+§H(?P<v>§D)"
+            r"|ahead(?:\s+of\s+schedule)?|earlier|early|sooner)\s+(?:by\s+)?§H(?P<v>§D)"
         ),
         sign=-1,
     ),
@@ -231,7 +240,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         E,
         pattern(
             rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|arrive"
-            r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site)\s+)?"
+            r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site|come"
+            r"|get\s+here|get\s+there|make\s+it|show\s+up|turn\s+up)\s+)?"
             r"(?:until|till|before)\s+§H(?P<v>§TD)"
         ),
     ),

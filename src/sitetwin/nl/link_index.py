@@ -23,7 +23,7 @@ from sitetwin.nl.lexicon import (
     NOT_TYPOS,
     STOP,
 )
-from sitetwin.nl.text import Token, canon, tokenize
+from sitetwin.nl.text import Token, canon, synonym_words, tokenize
 
 __all__ = ["ROBOT_WORDS", "Group", "LinkIndex", "Word", "canons_of", "words_of"]
 
@@ -101,6 +101,9 @@ class LinkIndex:
             for form in inflections(word):
                 if len(form) >= 4:
                     vocab_surfaces.setdefault(form, canon(word))
+        for word in synonym_words():  # "delivry" is a typo of "delivery", i.e. of "move"
+            if len(word) >= 5 and canon(word) in self._task_vocab:
+                vocab_surfaces.setdefault(word, canon(word))
         self._surfaces = vocab_surfaces
         self._surface_list = sorted(vocab_surfaces)
         self._vocab = frozenset(vocab_surfaces.values()) | self._task_vocab | self._robot_vocab
@@ -218,6 +221,19 @@ class LinkIndex:
     def originals(self) -> list[str]:
         """One id per catalogue task: the original, or the first copy if it has none."""
         return [g.members[0] for g in self._groups.values()]
+
+    @property
+    def verb_canons(self) -> frozenset[str]:
+        """First words of task names that are verbs: "install", not the "duct" of "Duct
+        Structural Framing" (a word that also ends a name elsewhere is a noun)."""
+        names = [canons_of(t.label) for t in self.project.tasks.values() if t.label]
+        later = {c for n in names for c in n[1:]}
+        return frozenset(n[0] for n in names if n and len(n) > 1 and n[0] not in later)
+
+    @property
+    def known_words(self) -> frozenset[str]:
+        """Every word of the project's names: never a typo of something else."""
+        return frozenset(self._surfaces) | self._robot_surfaces
 
     def nouns(self, tid: str) -> set[str]:
         """The catalogue words of a task's name without its verb ("Move Window" -> window)."""

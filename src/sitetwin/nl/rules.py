@@ -34,6 +34,7 @@ from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
+from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
 
@@ -142,12 +143,14 @@ class _Reader:
     text: str = ""
     linker: Linker = field(init=False)
     _verb_canons: frozenset[str] = field(init=False, default=frozenset())
+    _repaired: Repaired = field(init=False)
     out: list[Draft | Clarification] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self.text = normalise(self.original)
         self.linker = linker_for(self.project)
-        self._verb_canons = frozenset(canon(v) for v in self.linker.task_verbs)
+        self._repaired = repair(normalise(self.original), self.linker.known_words)
+        self.text = self._repaired.text
+        self._verb_canons = self.linker.verb_canons
 
     # ------------------------------------------------------------------------ outputs
 
@@ -165,7 +168,7 @@ class _Reader:
         self.out.append(
             Clarification(
                 question=question,
-                span=span,
+                span=self._repaired.span(*span),
                 text=self.quote(span),
                 candidates=list(candidates),
                 about=about,
@@ -173,10 +176,13 @@ class _Reader:
         )
 
     def emit(self, change: Change, span: tuple[int, int], confidence: float) -> None:
-        self.out.append(Draft(change, span, round(max(0.0, min(1.0, confidence)), 3)))
+        conf = round(max(0.0, min(1.0, confidence)), 3)
+        self.out.append(Draft(change, self._repaired.span(*span), conf))
 
     def quote(self, span: tuple[int, int]) -> str:
-        return self.original[span[0] : span[1]]
+        """The original words of a span of the (repaired) text."""
+        s, e = self._repaired.span(*span)
+        return self.original[s:e]
 
     def ask_task(self, mention: TaskMention) -> None:
         options = ", ".join(self.linker.label(c) for c in mention.candidates)

@@ -41,6 +41,8 @@ def terse_cues(
         ]
         tail = _END.match(text, m.end(), end)
         if not before or tail is None:
+            if cue := _amount_for(text, m, end, tasks):  # "2 hrs for the HVAC install"
+                out.append(cue)
             continue
         extra = (tail.group("x") or "").strip()
         cue_end = m.end() + (len(tail.group("x")) if tail.group("x") else 0)
@@ -59,3 +61,25 @@ def terse_cues(
         else:
             out.append(Cue(Kind.DURATION, m.start(), cue_end, d.hours, terse=True))
     return out
+
+
+_FOR = re.compile(r"\s+(?:for|on)\s+(?:the\s+|our\s+|this\s+|that\s+)?")
+_REASON = re.compile(r"\s*(?:$|[,;.!)]|\band\b|\b(?:b/c|because|due|since|as|so)\b)")
+_LEAD = re.compile(
+    r"(?:^|[:(,-]\s*|\b(?:approx\.?|about|around|roughly|another|an\s+extra|extra)\s+)$"
+)
+
+
+def _amount_for(text: str, m: re.Match[str], end: int, tasks: Sequence[TaskMention]) -> Cue | None:
+    """An amount for a task opening a list item: "approx 2 hrs for the HVAC install"."""
+    d = parse_duration(m.group("d")) if m.group("d") else None
+    gap = _FOR.match(text, m.end(), end)
+    lead = text[max(0, m.start() - 24) : m.start()]
+    item_start = max(lead.rfind(c) for c in ":(,\n") + 1
+    if d is None or gap is None or not _LEAD.search(lead[item_start:].lstrip() or ""):
+        return None
+    after = [t for t in tasks if t.start == gap.end()]
+    if not after or _REASON.match(text, after[0].end, end) is None:
+        return None
+    kind = Kind.DURATION_DELTA if d.extra or "extra" in lead[item_start:] else Kind.DURATION
+    return Cue(kind, m.start(), after[0].end, d.hours, terse=True)

@@ -10,7 +10,7 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 
-__all__ = ["Token", "canon", "normalise", "stem", "tokenize"]
+__all__ = ["Token", "canon", "normalise", "stem", "synonym_words", "tokenize"]
 
 _SAME_LENGTH = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
 _DASHES = str.maketrans({"\u2013": "-", "\u2014": "-", "\u2010": "-", "\u2011": "-"})
@@ -128,3 +128,8 @@ def canon(word: str) -> str:
     """Stem, then map domain synonyms to one form (``delivering`` -> ``mov``)."""
     s = stem(word)
     return _synonym_stems().get(s, s)
+
+
+def synonym_words() -> frozenset[str]:
+    """The construction words the synonym table knows (they are words, not typos)."""
+    return frozenset([*_TASK_SYNONYMS, *(w for ws in _TASK_SYNONYMS.values() for w in ws)])
