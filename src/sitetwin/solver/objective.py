@@ -121,6 +121,9 @@ def new_solver(options: SolveOptions, time_limit: float) -> cp_model.CpSolver:
     s.parameters.num_workers = options.workers
     s.parameters.random_seed = options.seed
     s.parameters.log_search_progress = options.log
+    # CP-SAT's own SIGINT handler leaves SIGINT at SIG_DFL after a solve: a server (or any
+    # caller) that solved once would then die on Ctrl-C without shutting down.
+    s.parameters.catch_sigint_signal = False
     if options.workers == 2:
         # Measured on the paper families: the optimum is usually found at once (hint, first
         # solution); what takes time is the proof. Two complete tree searches prove 5-10x
