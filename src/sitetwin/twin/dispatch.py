@@ -29,6 +29,7 @@ class PlanOrder:
 
     def __init__(self, state: TwinState) -> None:
         assert state.plan is not None
+        self.version = state.version
         self.entries = sorted(state.plan.tasks, key=lambda a: (a.start_hours, a.end_hours, a.id))
         self.rank = {a.id: i for i, a in enumerate(self.entries)}
         self.on_robot: dict[str, list[str]] = {}
@@ -71,11 +72,14 @@ def waits_for(state: TwinState, a: Assignment, now: float, order: PlanOrder | No
     return ""
 
 
-def ready_to_dispatch(state: TwinState, now: float) -> list[Ready]:
-    """Tasks whose team can be sent now, in plan order (teams never overlap)."""
+def ready_to_dispatch(state: TwinState, now: float, order: PlanOrder | None = None) -> list[Ready]:
+    """Tasks whose team can be sent now, in plan order (teams never overlap).
+
+    ``order`` is ``PlanOrder(state)``, which callers may keep while the plan stays the same.
+    """
     if state.project is None or state.plan is None:
         return []
-    order = PlanOrder(state)
+    order = order or PlanOrder(state)
     reserved: set[str] = set()
     out: list[Ready] = []
     for a in order.entries:

@@ -66,6 +66,7 @@ from sitetwin.twin.events import (
     ReplanFailed,
     TaskCancelled,
     TaskDispatched,
+    TaskProgress,
 )
 from sitetwin.twin.ingest import report_event, report_key
 from sitetwin.twin.intervene import preview_changes, preview_text
@@ -99,6 +100,8 @@ class TwinOptions(BaseModel):
     """How far a running task may overrun its planned duration before the site replans."""
     delivery_capabilities: tuple[str, ...] = DELIVERY_CAPABILITIES
     nl_backend: str = "rules"
+    batch_max: int = 500
+    """At most this many waiting reports are stored in one transaction."""
     idle_poll_s: float = 0.5
     """In ``run(stop_when_stalled=False)``, how often to look again when nothing happens."""
 
@@ -162,6 +165,8 @@ class Site:
         self._changed = asyncio.Event()
         self._poke = asyncio.Event()
         self._timers: list[_Timer] = []
+        self._order: PlanOrder | None = None
+        self._release_cache: tuple[int, list[tuple[float, str]]] | None = None
         self._stopped = False
         self.duplicates_ignored = 0
         self.reports_rejected = 0
@@ -227,6 +232,23 @@ class Site:
             self._changed = asyncio.Event()
         return stored
 
+    def _append_many(self, items: Sequence[tuple[EventData, float, str | None]]) -> list[Appended]:
+        """Store several events in one transaction and fold them in."""
+        if not items:
+            return []
+        stored = self.store.append_many(self.id, items)
+        fresh = [a.event for a in stored if not a.duplicate]
+        if fresh:
+            if fresh[0].revision != self._state.revision + 1:
+                self._state = fold(
+                    self.store.events(self.id, since=self._state.revision), self._state
+                )
+            else:
+                self._state = fold(fresh, self._state)
+            self._changed.set()
+            self._changed = asyncio.Event()
+        return stored
+
     def _key_seen(self, key: str | None) -> Event | None:
         return self.store.by_key(self.id, key) if key is not None else None
 
@@ -272,7 +294,9 @@ class Site:
             until = self._next_wakeup()
             report = await self.fleet.next_report(until_hours=until)
             if report is not None:
-                await self._ingest_safely(report)
+                batch = await self._gather(report)
+                async with self._lock:
+                    await self._ingest(batch, strict=False)
                 continue
             if until is None:
                 if stop_when_stalled:
@@ -334,15 +358,12 @@ class Site:
         overrun = next_overrun(s, now, self.options.tolerance)
         if overrun is not None:
             times.append(overrun)
-        if s.project is not None:
-            for tid, t in s.tasks.items():
-                release = s.project.tasks[tid].release_hours
-                if (
-                    t.status is not TaskStatus.COMPLETED
-                    and not t.dispatched
-                    and release > now + EPS
-                ):
+        for release, tid in self._releases():
+            if release > now + EPS:
+                t = s.tasks[tid]
+                if t.status is not TaskStatus.COMPLETED and not t.dispatched:
                     times.append(release)
+                    break
         future = [t for t in times if t > now + EPS]
         if len(future) < len(times):
             return now  # a timer is due already
@@ -351,7 +372,9 @@ class Site:
     async def _drain(self) -> None:
         """Store the reports already waiting (a finished run's last robot states)."""
         while (report := await self.fleet.next_report(until_hours=self.now())) is not None:
-            await self._ingest_safely(report)
+            batch = await self._gather(report)
+            async with self._lock:
+                await self._ingest(batch, strict=False)
 
     # -- reports ----------------------------------------------------------------------------
 
@@ -360,25 +383,56 @@ class Site:
 
         ``ReportError`` (an unknown robot, task or material) stores nothing.
         """
-        async with self._lock:
-            data = report_event(self._state, report)
-            stored = self._append(data, at=report.at_hours, key=report_key(report.key))
-            if stored.duplicate:
-                self.duplicates_ignored += 1
-            if self.on_ack is not None:
-                self.on_ack(report.key, stored)
-            await self.fleet.ack(report.key)
-            if not stored.duplicate:
-                await self._react()
-            return stored
+        return (await self.ingest_many([report]))[0]
 
-    async def _ingest_safely(self, report: RobotReport) -> None:
-        try:
-            await self.ingest(report)
-        except ReportError as e:
-            self.reports_rejected += 1
-            log.warning("site %s: report %s refused: %s", self.id, report.key, e)
+    async def ingest_many(self, reports: Sequence[RobotReport]) -> list[Appended]:
+        """Store reports in one transaction, acknowledge them, then react once.
+
+        All or nothing: a ``ReportError`` in any of them stores none.
+        """
+        async with self._lock:
+            return await self._ingest(reports, strict=True)
+
+    async def _ingest(self, reports: Sequence[RobotReport], *, strict: bool) -> list[Appended]:
+        items: list[tuple[EventData, float, str | None]] = []
+        kept: list[RobotReport] = []
+        for report in reports:
+            try:
+                data = report_event(self._state, report)
+            except ReportError as e:
+                if strict:
+                    raise
+                self.reports_rejected += 1
+                log.warning("site %s: report %s refused: %s", self.id, report.key, e)
+                await self.fleet.ack(report.key)
+                continue
+            items.append((data, report.at_hours, report_key(report.key)))
+            kept.append(report)
+        stored = self._append_many(items)
+        react = False
+        for report, (data, _, _), app in zip(kept, items, stored, strict=True):
+            if app.duplicate:
+                self.duplicates_ignored += 1
+            elif not isinstance(data, TaskProgress):
+                # Progress alone never frees a robot or changes the site; overruns are
+                # caught by the clock (``_next_wakeup``).
+                react = True
+            if self.on_ack is not None:
+                self.on_ack(report.key, app)
             await self.fleet.ack(report.key)
+        if react:
+            await self._react()
+        return stored
+
+    async def _gather(self, first: RobotReport) -> list[RobotReport]:
+        """``first`` and the reports already waiting behind it (the clock does not move)."""
+        batch = [first]
+        while len(batch) < self.options.batch_max:
+            more = await self.fleet.next_report(until_hours=self.now())
+            if more is None:
+                break
+            batch.append(more)
+        return batch
 
     # -- commands ---------------------------------------------------------------------------
 
@@ -648,9 +702,30 @@ class Site:
             await self._replan_or_record("; ".join(t.reason for t in triggers))
         await self._dispatch_ready()
 
+    def _releases(self) -> list[tuple[float, str]]:
+        """Tasks with a release time, earliest first (kept until the project changes)."""
+        project = self._state.project
+        key = self._state.last_change_revision
+        if self._release_cache is None or self._release_cache[0] != key:
+            rows = (
+                sorted(
+                    (t.release_hours, tid) for tid, t in project.tasks.items() if t.release_hours
+                )
+                if project is not None
+                else []
+            )
+            self._release_cache = (key, rows)
+        return self._release_cache[1]
+
+    def _plan_order(self) -> PlanOrder:
+        """The plan in force, indexed (kept until the next version)."""
+        if self._order is None or self._order.version != self._state.version:
+            self._order = PlanOrder(self._state)
+        return self._order
+
     async def _dispatch_ready(self) -> None:
         s = self._state
-        for ready in ready_to_dispatch(s, self.now()):
+        for ready in ready_to_dispatch(s, self.now(), self._plan_order()):
             t = self._state.tasks[ready.task]
             m = self._state.materials.get(t.material) if t.material else None
             order = TaskOrder(
@@ -678,7 +753,7 @@ class Site:
             return
         now = self.now()
         by_id = current.plan.by_id
-        order = PlanOrder(s)
+        order = self._plan_order()
         for tid, t in s.tasks.items():
             if t.order is None or not (t.status is TaskStatus.ONGOING or t.dispatched):
                 continue

@@ -110,6 +110,8 @@ class TaskState(_Frozen):
     dispatched_hours: float | None = None
     attempts: int = 0
     failure: str | None = None
+    overrun_hours: float | None = None
+    """When the twin last recorded this task as overrunning."""
     blocked_by: str | None = None
     material: str | None = None
     """The lot this task moves, for a delivery task."""
@@ -637,7 +639,10 @@ class _Fold:
             material=d.material,
             detail=d.detail,
         )
-        return self._with(disruptions=(*self.s.disruptions, record))
+        self.s = self._with(disruptions=(*self.s.disruptions, record))
+        if d.disruption is DisruptionKind.TASK_OVERRUN and d.task in self.s.tasks:
+            self.s = self._with(tasks=self._task(d.task, overrun_hours=self.at))
+        return self.s
 
     # -- interventions ----------------------------------------------------------------------
 

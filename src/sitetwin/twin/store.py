@@ -67,6 +67,22 @@ _events = sa.Table(
     sa.Column("data", sa.Text, nullable=False),
 )
 
+# Statements built once: building them per call costs more than SQLite takes to run them.
+_LOCK_SITE = (
+    sa.select(_sites.c.last_revision).where(_sites.c.id == sa.bindparam("site")).with_for_update()
+)
+_NEW_SITE = sa.insert(_sites)
+_BY_KEYS = sa.select(_events).where(
+    _events.c.site == sa.bindparam("site"),
+    _events.c.key.in_(sa.bindparam("keys", expanding=True)),
+)
+_INSERT_EVENTS = sa.insert(_events)
+_SET_LAST = (
+    sa.update(_sites)
+    .where(_sites.c.id == sa.bindparam("sid"))
+    .values(last_revision=sa.bindparam("last"))
+)
+
 
 class Appended(NamedTuple):
     """The stored event, and whether it was already there (same idempotency key)."""
@@ -189,23 +205,21 @@ class EventStore:
     def _append(
         self, conn: Connection, site: str, items: Sequence[tuple[EventData, float, str | None]]
     ) -> list[Appended]:
-        last = conn.execute(
-            sa.select(_sites.c.last_revision).where(_sites.c.id == site).with_for_update()
-        ).scalar_one_or_none()
+        last = conn.execute(_LOCK_SITE, {"site": site}).scalar_one_or_none()
         if last is None:
-            conn.execute(
-                sa.insert(_sites).values(id=site, last_revision=0, created_at=self._clock())
-            )
+            conn.execute(_NEW_SITE, {"id": site, "last_revision": 0, "created_at": self._clock()})
             last = 0
+        keys = [key for _, _, key in items if key is not None]
+        stored: dict[str, Event] = {}
+        if keys:
+            found = conn.execute(_BY_KEYS, {"site": site, "keys": keys})
+            stored = {row.key: _to_event(row) for row in found}
         out: list[Appended] = []
         rows: list[dict[str, Any]] = []
-        fresh: dict[str, Event] = {}
         for data, at_hours, key in items:
-            if key is not None:
-                stored = fresh.get(key) or self._by_key(conn, site, key)
-                if stored is not None:
-                    out.append(Appended(stored, True))
-                    continue
+            if key is not None and key in stored:
+                out.append(Appended(stored[key], True))
+                continue
             last += 1
             text = event_data_adapter.dump_json(data).decode()
             wall = _utc(self._clock())
@@ -229,11 +243,11 @@ class EventStore:
                 }
             )
             if key is not None:
-                fresh[key] = event
+                stored[key] = event
             out.append(Appended(event, False))
         if rows:
-            conn.execute(sa.insert(_events), rows)
-            conn.execute(sa.update(_sites).where(_sites.c.id == site).values(last_revision=last))
+            conn.execute(_INSERT_EVENTS, rows)
+            conn.execute(_SET_LAST, {"sid": site, "last": last})
         return out
 
     # -- reading ----------------------------------------------------------------------------
@@ -241,16 +255,11 @@ class EventStore:
     def _read(self) -> Connection:
         return self.engine.connect().execution_options(sitetwin_read=True)
 
-    def _by_key(self, conn: Connection, site: str, key: str) -> Event | None:
-        row = conn.execute(
-            sa.select(_events).where(_events.c.site == site, _events.c.key == key)
-        ).first()
-        return _to_event(row) if row is not None else None
-
     def by_key(self, site: str, key: str) -> Event | None:
         """The event stored under an idempotency key, if any."""
         with self._read() as conn:
-            return self._by_key(conn, site, key)
+            row = conn.execute(_BY_KEYS, {"site": site, "keys": [key]}).first()
+        return _to_event(row) if row is not None else None
 
     def events(self, site: str, since: int = 0, limit: int | None = None) -> list[Event]:
         """A site's events with revision > ``since``, oldest first."""

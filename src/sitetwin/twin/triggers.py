@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from pydantic import BaseModel, ConfigDict
 
 from sitetwin.changes import Change, RobotDown, RobotUp, SetEarliestStart
-from sitetwin.fleet.adapter import UP_STATUSES, DisruptionKind, MaterialStatus
+from sitetwin.fleet.adapter import UP_STATUSES, MaterialStatus
 from sitetwin.plan.frozen import EPS
 from sitetwin.twin.asrun import planned_hours
 from sitetwin.twin.state import TaskStatus, TwinState
@@ -55,9 +55,8 @@ def overrun_at(state: TwinState, tid: str, tolerance: Tolerance) -> float | None
         return None
     planned = planned_hours(state, tid)
     at = t.started_hours + planned + tolerance.of(planned)
-    for d in state.disruptions:
-        if d.disruption is DisruptionKind.TASK_OVERRUN and d.task == tid and d.at_hours >= at - EPS:
-            return None
+    if t.overrun_hours is not None and t.overrun_hours >= at - EPS:
+        return None
     return at
 
 
@@ -65,8 +64,10 @@ def next_overrun(state: TwinState, now: float, tolerance: Tolerance) -> float | 
     """The next time after ``now`` at which some running task would overrun."""
     times = [
         at
-        for tid in state.tasks
-        if (at := overrun_at(state, tid, tolerance)) is not None and at > now + EPS
+        for tid, t in state.tasks.items()
+        if t.status is TaskStatus.ONGOING
+        and (at := overrun_at(state, tid, tolerance)) is not None
+        and at > now + EPS
     ]
     return min(times, default=None)
 
@@ -85,7 +86,9 @@ def _robots(state: TwinState) -> Iterable[Trigger]:
 
 
 def _overruns(state: TwinState, now: float, tolerance: Tolerance) -> Iterable[Trigger]:
-    for tid in state.tasks:
+    for tid, t in state.tasks.items():
+        if t.status is not TaskStatus.ONGOING:
+            continue
         at = overrun_at(state, tid, tolerance)
         if at is not None and now >= at - EPS:
             planned = planned_hours(state, tid)
