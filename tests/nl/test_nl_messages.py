@@ -344,6 +344,112 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
     ("case", "3 hours for the duct framing", [dur("T10", 3)]),
     ("case", "wiring 2h -> 3h", [dur("T12", 3)]),
     ("case", "Install the HVAC duct only after the inspection.", [dep("T14", "T11")]),
+    # --- corrections, totals, ellipses, several tasks at once
+    ("case", "Painting takes 3 hours. Sorry, I meant 2 hours, not 3.", [dur("T13", 2)]),
+    (
+        "case",
+        "The delivery of the window frames is 1 hour late. Correction: 2 hours.",
+        [shift("T2", 2)],
+    ),
+    ("big", "We now have 4 cargo robots on site.", [count("R1", 1)]),
+    ("case", "Painting must be ready before hour 6.", [SetDeadline(task="T13", hours=6)]),
+    (
+        "case",
+        "Drilling and wiring and painting can't overlap.",
+        [conflict("T6", "T12"), conflict("T6", "T13"), conflict("T12", "T13")],
+    ),
+    (
+        "case",
+        "The inspection has to wait for both the wiring and the painting.",
+        [dep("T12", "T14"), dep("T13", "T14")],
+    ),
+    (
+        "case",
+        "Wiring is finished early, so painting can start 30 minutes earlier.",
+        [shift("T13", -0.5)],
+    ),
+    (
+        "case",
+        "The HVAC crew called: they'll be 2 hours late. The duct framing is fine.",
+        [shift("T11", 2)],
+    ),
+    (
+        "case",
+        "Moving the duct structural materials takes 45 min because the lift is broken.",
+        [dur("T4", 0.75)],
+    ),
+    (
+        "case",
+        "Electrical conduit installation: delayed 1.5 h (electrician stuck in traffic)",
+        [shift("T7", 1.5)],
+    ),
+    (
+        "case",
+        "The cargo robots are both charging, back in an hour.",
+        [RobotDown(robot="R1-1"), RobotDown(robot="R1-2")],
+    ),
+    (
+        "case",
+        "All the window installations are pushed back by 45 min.",
+        [shift("T9", 0.75), shift("T9.2", 0.75)],
+    ),
+    (
+        "case",
+        "The duct framing and HVAC install share a crane, so one at a time please.",
+        [conflict("T10", "T11")],
+    ),
+    (
+        "case",
+        "Site inspection first thing: it must happen before the drilling starts.",
+        [dep("T14", "T6")],
+    ),
+    ("case", "We've got an extra hour for the painting.", [dur("T13", 2)]),
+    ("case", "Give the wiring another 30 minutes.", [dur("T12", 2.5)]),
+    (
+        "case",
+        "Window frame install should be quicker than planned: 45 minutes.",
+        [dur("T8", 0.75)],
+    ),
+    (
+        "case",
+        "The conduit installation is delayed by an hour, and so is the wiring.",
+        [shift("T7", 1), shift("T12", 1)],
+    ),
+    (
+        "case",
+        "Drilling is delayed by 30 minutes. Same for the wiring.",
+        [shift("T6", 0.5), shift("T12", 0.5)],
+    ),
+    (
+        "case",
+        "Painting takes 2 hours, and the inspection too.",
+        [dur("T13", 2), dur("T14", 2)],
+    ),
+    (
+        "case",
+        "Painting is late by 1 hour; the wiring as well.",
+        [shift("T13", 1), shift("T12", 1)],
+    ),
+    (
+        "case",
+        "painting: 2h, drilling: 1h, wiring: 3h",
+        [dur("T13", 2), dur("T6", 1), dur("T12", 3)],
+    ),
+    (
+        "masonry",
+        "The brick delivery will come at hour 1 instead of hour 0.",
+        [SetEarliestStart(task="M1", hours=1)],
+    ),
+    (
+        "masonry",
+        "Both concrete printers are down.",
+        [RobotDown(robot="CP-1"), RobotDown(robot="CP-2")],
+    ),
+    (
+        "masonry",
+        "The drywall panel delivery and the brick delivery can't both use the cart at once.",
+        [conflict("M6", "M1")],
+    ),
     # --- a third trade
     ("facade", "roof tiles delivery is 1h late", [shift("F1", 1)]),
     ("facade", "laying the roof tiles takes 5 hours", [dur("F3", 5)]),
@@ -412,6 +518,9 @@ NOTHING: list[tuple[str, str]] = [
     ("case", "Two inspection robots are coming tomorrow."),
     ("case", "Window installation is 50% done."),
     ("case", "approx 2 hrs for the HVAC duct install, as planned"),
+    ("case", "The window delivery isn't late after all."),
+    ("case", "Drilling won't be delayed."),
+    ("case", "Painting will be done by the subcontractor as planned."),
 ]
 
 
@@ -421,6 +530,7 @@ ASKED: list[tuple[str, str, str]] = [
     ("case", "The window task is late by half an hour.", "task"),
     ("case", "painting will be late, not sure how much", "amount"),
     ("case", "Painting starts at 2 pm now.", "time"),
+    ("case", "The inspection must be done by end of shift.", "time"),
 ]
 
 

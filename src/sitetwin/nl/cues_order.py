@@ -129,6 +129,11 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|near|during|while|at\s+the\s+same\s+time\s+as)\b"
         ),
     ),
+    # "the panel delivery and the brick delivery can't both use the cart"
+    Spec(
+        CON,
+        pattern(rf"\b{CANT}\s+both\s+(?:be\s+)?(?:{RUN}|use|share|have|happen|need|take)\b"),
+    ),
     # "painting and drilling at the same time is a no-go"
     Spec(
         CON,

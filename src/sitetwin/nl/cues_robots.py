@@ -20,7 +20,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|r[au]n\s+out\s+of\s+(?:power|battery|charge|juice)|not\s+charged|uncharged"
             r"|(?:battery|batteries)\s+(?:is\s+|are\s+|went\s+|ran\s+)?(?:dead|flat|empty|drained)"
             r"|(?:flat|dead|empty|drained)\s+batter(?:y|ies)"
-            r"|under\s+(?:maintenance|repair)"
+            r"|under\s+(?:maintenance|repair)|needs?\s+(?:a\s+)?(?:repairs?|fixing|servicing"
+            r"|maintenance|a\s+service)|(?:is|are)\s+(?:both\s+|all\s+)?(?:charging|recharging)"
             r"|(?:in|out)\s+for\s+(?:repairs?|maintenance|service|servicing)"
             r"|being\s+(?:repaired|serviced|fixed|maintained)"
             r"|not\s+(?:working|functioning|operational|running|responding)"
@@ -52,6 +53,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_TOTAL,
         pattern(
             r"\b(?:(?:are|is|we're|we\s+are)\s+)?down\s+to\b"
+            r"|\b(?:now\s+have|have\s+now|now\s+got|there\s+are\s+now|now\s+there\s+are)\b"
+            r"(?=\s+(?:only\s+)?\S+\s+\S)"
             r"|\bonly\b(?=\s+\S+(?:\s+\S+){0,4}?\s+(?:left|remaining|remain|remains|working"
             r"|available|running)\b)"
         ),
@@ -60,7 +63,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_BACK,
         pattern(
             r"\b(?:back(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
-            r"|in\s+operation))?|repaired|fixed|working\s+again|running\s+again|up\s+again"
+            r"|in\s+operation))?(?!\s+(?:in|within|after|by|at|around)\s)|repaired|fixed|working\s+again|running\s+again|up\s+again"
             r"|online\s+again|operational(?:\s+again)?|recharged|charged\s+(?:again|up)"
             r"|fully\s+charged|available\s+again|returned|restored|up\s+and\s+running"
             r"|in\s+service\s+again)\b"

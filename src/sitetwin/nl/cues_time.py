@@ -45,6 +45,15 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(D, pattern(r"\bfrom\s+(?:§D|§N)\s+to\s+(?P<v>§D)")),
+    # "quicker than planned: 45 minutes"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:slower|faster|quicker|longer|shorter)\s+than\s+(?:planned|expected|usual"
+            r"|scheduled|estimated|thought)\s*[:,-]\s*(?:about\s+|around\s+|maybe\s+|approx\.?\s+)?"
+            r"(?P<v>§D)"
+        ),
+    ),
     # "gonna take longer, maybe 3 hours total": the new total
     Spec(
         D,

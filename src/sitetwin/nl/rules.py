@@ -34,6 +34,7 @@ from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
+from sitetwin.nl.numbers import DURATION, parse_duration
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
@@ -96,6 +97,25 @@ _SUBJECT_KINDS = frozenset(
         Kind.CLOCK,
     }
 )
+_CORRECTION = re.compile(
+    r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
+    r"|to\s+correct)\b"
+)
+_ELLIPSIS = re.compile(
+    r"^(?:so\s+(?:is|are|does|do|has|have|will)\s|same\s+(?:for|with|goes\s+for)\b)"
+    r"|\b(?:too|as\s+well|also)$"
+)
+
+
+_AMOUNT = re.compile(DURATION)
+
+
+def _subject_of(change: Change) -> tuple[str, ...]:
+    """What a change is about: its kind and its task, robot type or robot."""
+    fields = change.model_dump(exclude={"hours", "delta"})
+    return tuple(str(v) for v in fields.values())
+
+
 _WORK = frozenset(
     canon(w)
     for w in re.findall(
@@ -196,37 +216,95 @@ class _Reader:
     def run(self) -> None:
         views = [self._view(c) for c in split_clauses(self.text)]
         history: list[TaskMention] = []
+        last: tuple[Cue, float] | None = None
         for i, view in enumerate(views):
             if view.skipped:  # asks or supposes; still names what "it" may refer to next
                 history.extend(view.tasks)
                 continue
             c = view.clause
-            seen: set[tuple[str, ...]] = set()
-            for j, cue in enumerate(view.cues):
-                lo = view.cues[j - 1].end if j else c.start
-                hi = view.cues[j + 1].start if j + 1 < len(view.cues) else c.end
-                if self._negated(cue, lo):
-                    continue
-                if cue.weak and not self._directive(c):
-                    continue
-                conf = BASE_CONFIDENCE * (WEAK_CUE if cue.weak else 1.0)
-                conf *= TERSE if cue.terse else 1.0
-                if self._hedged(c, cue):
-                    conf *= HEDGED
-                if cue.kind in _SUBJECT_KINDS:
-                    if self._vague_settled(cue, views, i):
-                        continue
-                    self._subject_cue(cue, view, history, lo, hi, conf, seen)
-                elif cue.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE):
-                    self._dependency(cue, view, history, lo, hi, conf)
-                elif cue.kind in (Kind.DEP_REMOVE_PAIR, Kind.CONFLICT_ADD, Kind.CONFLICT_REMOVE):
-                    prev = (
-                        views[i - 1] if i and views[i - 1].clause.sentence == c.sentence else None
-                    )
-                    self._pairs(cue, view, prev, lo, hi, conf)
-                else:
-                    self._robot(cue, view, lo, hi, conf, seen)
+            before = len(self.out)
+            if not view.cues and last is not None and self._ellipsis(views, i):
+                self._again(last[0], view, last[1] * CARRIED)
+            last = self._clause(views, i, history) or last
+            if _CORRECTION.search(c.text):
+                if len(self.out) == before:
+                    self._correct_amount(c)
+                self._correct(before)
             history.extend(view.tasks)
+
+    def _ellipsis(self, views: list[_ClauseView], i: int) -> bool:
+        """ "..., and so is the wiring", "same for the painting", "the wiring too"."""
+        c = views[i].clause
+        gap = self.text[views[i - 1].clause.end : c.start] if i else ""
+        return bool(_ELLIPSIS.search(c.text) or re.search(r"\bso\s*$", gap))
+
+    def _again(self, cue: Cue, view: _ClauseView, conf: float) -> None:
+        """The previous clause's change, for the tasks this one names."""
+        for m in view.tasks:
+            if m.ambiguous:
+                self.ask_task(m)
+                continue
+            for tid in m.targets:
+                self._subject_change(cue, tid, (view.clause.start, view.clause.end), conf)
+
+    def _correct(self, before: int) -> None:
+        """ "Sorry, I meant 2 hours": a change replaces what was said of the same thing."""
+        new = [d for d in self.out[before:] if isinstance(d, Draft)]
+        subjects = {_subject_of(d.change) for d in new}
+        self.out[:before] = [
+            d
+            for d in self.out[:before]
+            if not isinstance(d, Draft) or _subject_of(d.change) not in subjects
+        ]
+
+    def _correct_amount(self, clause: Clause) -> None:
+        """ "Correction: 2 hours": the last change said, with the amount now given."""
+        m = _AMOUNT.search(self.text, clause.start, clause.end)
+        drafts = [d for d in self.out if isinstance(d, Draft)]
+        d = parse_duration(m.group()) if m else None
+        if d is None or not drafts:
+            return
+        change = drafts[-1].change
+        if isinstance(change, SetDuration | SetEarliestStart | SetDeadline):
+            new: Change = change.model_copy(update={"hours": d.hours})
+        elif isinstance(change, ShiftStart):
+            new = change.model_copy(update={"hours": d.hours if change.hours >= 0 else -d.hours})
+        else:
+            return
+        self.emit(new, (clause.start, clause.end), drafts[-1].confidence * CARRIED)
+
+    def _clause(
+        self, views: list[_ClauseView], i: int, history: list[TaskMention]
+    ) -> tuple[Cue, float] | None:
+        """Read one clause's cues; the last subject cue read, for an ellipsis after it."""
+        view = views[i]
+        c = view.clause
+        last: tuple[Cue, float] | None = None
+        seen: set[tuple[str, ...]] = set()
+        for j, cue in enumerate(view.cues):
+            lo = view.cues[j - 1].end if j else c.start
+            hi = view.cues[j + 1].start if j + 1 < len(view.cues) else c.end
+            if self._negated(cue, lo):
+                continue
+            if cue.weak and not self._directive(c):
+                continue
+            conf = BASE_CONFIDENCE * (WEAK_CUE if cue.weak else 1.0)
+            conf *= TERSE if cue.terse else 1.0
+            if self._hedged(c, cue):
+                conf *= HEDGED
+            if cue.kind in _SUBJECT_KINDS:
+                if self._vague_settled(cue, views, i):
+                    continue
+                self._subject_cue(cue, view, history, lo, hi, conf, seen)
+                last = (cue, conf)
+            elif cue.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE):
+                self._dependency(cue, view, history, lo, hi, conf)
+            elif cue.kind in (Kind.DEP_REMOVE_PAIR, Kind.CONFLICT_ADD, Kind.CONFLICT_REMOVE):
+                prev = views[i - 1] if i and views[i - 1].clause.sentence == c.sentence else None
+                self._pairs(cue, view, prev, lo, hi, conf)
+            else:
+                self._robot(cue, view, lo, hi, conf, seen)
+        return last
 
     def _view(self, clause: Clause) -> _ClauseView:
         t = self.text

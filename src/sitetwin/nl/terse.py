@@ -66,7 +66,8 @@ def terse_cues(
 _FOR = re.compile(r"\s+(?:for|on)\s+(?:the\s+|our\s+|this\s+|that\s+)?")
 _REASON = re.compile(r"\s*(?:$|[,;.!)]|\band\b|\b(?:b/c|because|due|since|as|so)\b)")
 _LEAD = re.compile(
-    r"(?:^|[:(,-]\s*|\b(?:approx\.?|about|around|roughly|another|an\s+extra|extra)\s+)$"
+    r"(?:^|[:(,-]\s*|\b(?:approx\.?|about|around|roughly|another|an\s+extra|extra|got|have"
+    r"|get|gets|has|had)\s+)$"
 )
 
 
