@@ -10,6 +10,7 @@
     SITETWIN_LLM_PROMPT       prompt template file (default: the paper's prompt)
     SITETWIN_LLM_FORMAT       typed (our vocabulary, default) | paper (the paper's 5 types)
     SITETWIN_LLM_TEMPERATURE  sampling temperature (default: the provider's)
+    SITETWIN_LLM_HYBRID_THRESHOLD  hybrid asks the model below this rules confidence (0.8)
 
 Nothing here touches the network; a missing key is only an error when a request is made.
 """
@@ -46,6 +47,7 @@ _ENV: dict[str, str] = {
     "prompt": "SITETWIN_LLM_PROMPT",
     "output": "SITETWIN_LLM_FORMAT",
     "temperature": "SITETWIN_LLM_TEMPERATURE",
+    "hybrid_threshold": "SITETWIN_LLM_HYBRID_THRESHOLD",
 }
 
 
