@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml requirements.lock scripts/bootstrap.sh
 	touch $@
 
 demo: setup
-	$(BIN)/sitetwin solve examples/paper-case-study.yaml
+	$(BIN)/sitetwin demo
 
 lint: setup
 	$(BIN)/ruff check src tests

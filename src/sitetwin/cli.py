@@ -301,7 +301,13 @@ def demo_cmd(
     """The paper's case study served live: simulated fleet at 60x, scripted disruptions."""
     from sitetwin.api.demo import run_demo
 
-    run_demo(host, port, db, _speed(speed), say=lambda line: out.print(line, markup=False))
+    run_demo(
+        host,
+        port,
+        db,
+        _speed(speed),
+        say=lambda line: out.print(line, markup=False, soft_wrap=True),
+    )
 
 
 class RoleChoice(StrEnum):

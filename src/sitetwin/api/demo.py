@@ -96,7 +96,8 @@ def run_demo(
         base = f"http://{host}:{port}"
 
         def ready() -> None:
-            say(f"sitetwin demo: {files.described}; simulated fleet at {speed or 'max'}x")
+            pace = f"at {speed:g}x" if speed else "at maximum speed"
+            say(f"sitetwin demo: {files.described}; simulated fleet {pace}")
             say(f"  site      {base}/api/sites/{SITE}")
             say(f"  API docs  {base}/docs")
             say(f"  operator token  {operator}")

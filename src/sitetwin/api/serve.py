@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import socket
 from collections.abc import Callable
@@ -87,7 +88,7 @@ def run_server(
     on_ready: Callable[[], None] | None = None,
     log_level: str = "info",
 ) -> None:
-    """Serve until SIGINT/SIGTERM; the sites stop and the store closes on the way out."""
+    """Serve until Ctrl-C or SIGTERM; the sites stop and the store closes on the way out."""
     logging.basicConfig(level=log_level.upper(), format="%(levelname)s %(name)s: %(message)s")
     config = uvicorn.Config(
         create_app(runtime, settings),
@@ -98,4 +99,5 @@ def run_server(
         access_log=False,
         server_header=False,
     )
-    Server(config, on_ready).run()
+    with contextlib.suppress(KeyboardInterrupt):  # uvicorn re-raises Ctrl-C after shutdown
+        Server(config, on_ready).run()

@@ -1,0 +1,44 @@
+"""The site's IFC model over HTTP (download with a SHA-256 ETag) and the site view's element
+footprints, joined with the tasks that build them."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import pytest
+
+from api.support import ServerThread, wait_for
+from sitetwin.api.auth import Role
+from sitetwin.api.demo import SITE, demo_files
+
+pytest.importorskip("ifcopenshell")
+
+
+def test_model_download_and_elements(sqlite_url: str, tmp_path: Path) -> None:
+    files = demo_files(tmp_path, speed=None)
+    assert files.config.bim is not None, files.described
+    with ServerThread(sqlite_url, [(files.config, files.project)]) as server:
+        api = server.client(Role.VIEWER)
+        r = api.get(f"/api/sites/{SITE}/bim/model.ifc")
+        assert r.status_code == 200, r.text
+        assert r.content.startswith(b"ISO-10303-21")
+        assert r.headers["etag"] == f'"{hashlib.sha256(r.content).hexdigest()}"'
+        assert r.headers["content-type"].startswith("application/x-step")
+        assert "demo-building.ifc" in r.headers["content-disposition"]
+        same = api.get(
+            f"/api/sites/{SITE}/bim/model.ifc", headers={"If-None-Match": r.headers["etag"]}
+        )
+        assert same.status_code == 304 and not same.content
+
+        wait_for(lambda: True if not server.runtime.handle(SITE).running else None, 60, what="run")
+        elements = api.get(f"/api/sites/{SITE}/bim/elements").json()
+        by_name = {e["name"]: e for e in elements}
+        wall = by_name["Wall A"]
+        assert wall["ifc_class"] == "IfcWall"
+        assert set(wall["tasks"]) == {"T6", "T13"}
+        assert len(wall["footprint"]) >= 3
+        assert wall["bbox"]["zmax"] > wall["bbox"]["zmin"]
+        assert wall["state"] == "as_built"
+        assert {e["state"] for e in elements if e["tasks"]} == {"as_built"}
+        assert api.get(f"/api/sites/{SITE}").json()["has_bim"] is True
