@@ -13,7 +13,14 @@ from typer.testing import CliRunner
 
 import sitetwin.nl as nl
 from sitetwin.bench.cli import bench_app
-from sitetwin.bench.narratives import HELD_OUT, TUNED, TemplateSet, generate, narrative_project
+from sitetwin.bench.narratives import (
+    HELD_OUT,
+    HELD_OUT_2,
+    TUNED,
+    TemplateSet,
+    generate,
+    narrative_project,
+)
 from sitetwin.bench.narratives.bench import run_benchmark
 from sitetwin.bench.narratives.score import Outcome, key, metrics, per_type, score
 from sitetwin.changes import (
@@ -32,7 +39,7 @@ from sitetwin.nl import Interpretation
 # ----------------------------------------------------------------------------- generator
 
 
-@pytest.mark.parametrize("templates", [TUNED, HELD_OUT])
+@pytest.mark.parametrize("templates", [TUNED, HELD_OUT, HELD_OUT_2])
 def test_five_equal_groups_whose_gold_applies(templates: TemplateSet) -> None:
     narratives = generate(50, 3, templates)
     assert Counter(n.group for n in narratives) == dict.fromkeys(range(1, 6), 10)
@@ -42,7 +49,7 @@ def test_five_equal_groups_whose_gold_applies(templates: TemplateSet) -> None:
         assert len(n.gold) == n.group
         apply(project, n.gold)
         kinds.update(int(str(key(c)[0])) for c in n.gold)
-        assert n.text[0].isupper() and n.text.endswith(".")
+        assert (n.text[0].isupper() or n.text[0].isdigit()) and n.text.endswith(".")
         assert "{" not in n.text
     assert set(kinds) == {1, 2, 3, 4, 5}
 
@@ -64,12 +71,15 @@ def test_duplicates_and_every_change_kind_occur() -> None:
     assert any("minutes" in n.text for n in narratives)
 
 
-def test_the_template_sets_share_no_phrasing() -> None:
+@pytest.mark.parametrize(
+    ("a", "b"), [(TUNED, HELD_OUT), (TUNED, HELD_OUT_2), (HELD_OUT, HELD_OUT_2)]
+)
+def test_the_template_sets_share_no_phrasing(a: TemplateSet, b: TemplateSet) -> None:
     for f in fields(TUNED):
-        ours, theirs = getattr(TUNED, f.name), getattr(HELD_OUT, f.name)
+        ours, theirs = getattr(a, f.name), getattr(b, f.name)
         if isinstance(ours, tuple) and f.name not in ("hour_styles", "count_styles"):
             assert not set(ours) & set(theirs), f.name
-    assert set(TUNED.hour_styles) != set(HELD_OUT.hour_styles)
+    assert set(a.hour_styles) != set(b.hour_styles)
 
 
 # ------------------------------------------------------------------------------- metrics
@@ -119,7 +129,11 @@ def test_overall_is_the_mean_of_the_groups() -> None:
 
 def test_reports_with_the_rules(tmp_path: Path) -> None:
     scores, written = run_benchmark(
-        tmp_path, n=25, seed=1, sets=["tuned", "held-out"], command="sitetwin bench narratives"
+        tmp_path,
+        n=25,
+        seed=1,
+        sets=["tuned", "held-out", "held-out-2"],
+        command="sitetwin bench narratives",
     )
     assert [p.name for p in written] == ["report.json", "report.md", "accuracy.svg"]
     assert scores["tuned"].overall.correct_rate >= 0.95
@@ -137,6 +151,7 @@ def test_reports_with_the_rules(tmp_path: Path) -> None:
     assert "| gpt-4.1 (paper) | paper's 500 | 99.8% | 99.2% | 97.6% |" in md
     assert "| claude-haiku (paper) | paper's 500 | 96.2% | 74.9% | 45.4% |" in md
     assert "| sitetwin rules | held-out |" in md
+    assert "| sitetwin rules | held-out-2 |" in md
     assert "its misses were never used to change the rules" in md
     svg = ET.parse(tmp_path / "accuracy.svg").getroot()
     assert svg.tag.endswith("svg")

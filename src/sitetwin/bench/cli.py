@@ -157,9 +157,10 @@ def paper_cmd(
 
 
 class TemplateChoice(StrEnum):
-    both = "both"
+    all = "all"
     tuned = "tuned"
     held_out = "held-out"
+    held_out_2 = "held-out-2"
 
 
 @bench_app.command("narratives")
@@ -173,8 +174,8 @@ def narratives_cmd(
     model: Annotated[str | None, typer.Option(help="Model name (LLM backends).")] = None,
     base_url: Annotated[str | None, typer.Option(help="API base URL (LLM backends).")] = None,
     templates: Annotated[
-        TemplateChoice, typer.Option(help="Template set(s): tuned, held-out or both.")
-    ] = TemplateChoice.both,
+        TemplateChoice, typer.Option(help="Template set: tuned, held-out, held-out-2 or all.")
+    ] = TemplateChoice.all,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
     """The paper's narrative benchmark: five groups of 1-5 changes, its three metrics."""
@@ -184,7 +185,11 @@ def narratives_cmd(
     from sitetwin.bench.narratives.report import PAPER_LLM_RESULTS
     from sitetwin.errors import SiteTwinError
 
-    sets = ["tuned", "held-out"] if templates is TemplateChoice.both else [templates.value]
+    sets = (
+        ["tuned", "held-out", "held-out-2"]
+        if templates is TemplateChoice.all
+        else [templates.value]
+    )
     argv = ["sitetwin", "bench", "narratives", "--n", str(n), "--seed", str(seed)]
     argv += ["--backend", backend, "--templates", templates.value, "--out", str(out_dir)]
     argv += ["--model", model] if model else []

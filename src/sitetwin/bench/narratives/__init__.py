@@ -6,10 +6,17 @@ Parameter Accuracy and Correct Rate; ``report`` writes JSON, Markdown and a bar 
 """
 
 from sitetwin.bench.narratives.generate import Narrative, generate, narrative_project
-from sitetwin.bench.narratives.templates import HELD_OUT, TEMPLATE_SETS, TUNED, TemplateSet
+from sitetwin.bench.narratives.templates import (
+    HELD_OUT,
+    HELD_OUT_2,
+    TEMPLATE_SETS,
+    TUNED,
+    TemplateSet,
+)
 
 __all__ = [
     "HELD_OUT",
+    "HELD_OUT_2",
     "TEMPLATE_SETS",
     "TUNED",
     "Narrative",

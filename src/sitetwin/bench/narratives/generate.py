@@ -16,8 +16,10 @@ from itertools import count
 from sitetwin.bench.narratives.phrases import (
     ROBOTS,
     ROBOTS_HELD_OUT,
+    ROBOTS_HELD_OUT_2,
     TASK_REFS,
     TASK_REFS_HELD_OUT,
+    TASK_REFS_HELD_OUT_2,
     TASK_VERBS,
     WORKERS,
     article,
@@ -78,6 +80,10 @@ def group_of(k: int, n: int) -> int:
     return 1 + k * 5 // n
 
 
+_EXTRA_TASKS = {"held-out": TASK_REFS_HELD_OUT, "held-out-2": TASK_REFS_HELD_OUT_2}
+_EXTRA_ROBOTS = {"held-out": ROBOTS_HELD_OUT, "held-out-2": ROBOTS_HELD_OUT_2}
+
+
 def _tasks_for(template: str, project: Project) -> list[str]:
     """Tasks a template may be about: one that speaks of a person needs a person's task."""
     person = any(w in template for w in ("{worker}", "worker", "specialist", "crew", "team"))
@@ -110,8 +116,9 @@ class _Draw:
 
     def task(self, tid: str) -> str:
         pool = TASK_REFS[tid]
-        if self.ts.held_out_names and self.rng.random() < 0.5:
-            pool = TASK_REFS_HELD_OUT[tid]
+        extra = _EXTRA_TASKS.get(self.ts.names)
+        if extra and self.rng.random() < 0.5:
+            pool = extra[tid]
         return self.rng.choice(pool)
 
     def hours(self, h: float) -> str:
@@ -120,8 +127,9 @@ class _Draw:
     def robots(self, rt: str) -> tuple[str, str]:
         """Plural and singular descriptions of a robot type."""
         pool = ROBOTS[rt]
-        if self.ts.held_out_names and self.rng.random() < 0.5:
-            pool = ROBOTS_HELD_OUT[rt]
+        extra = _EXTRA_ROBOTS.get(self.ts.names)
+        if extra and self.rng.random() < 0.5:
+            pool = extra[rt]
         desc = self.rng.choice(pool)
         return desc.format(s="s"), desc.format(s="")
 

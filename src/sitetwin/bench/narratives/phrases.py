@@ -15,8 +15,10 @@ __all__ = [
     "COUNT_WORDS",
     "ROBOTS",
     "ROBOTS_HELD_OUT",
+    "ROBOTS_HELD_OUT_2",
     "TASK_REFS",
     "TASK_REFS_HELD_OUT",
+    "TASK_REFS_HELD_OUT_2",
     "TASK_VERBS",
     "WORKERS",
     "article",
@@ -56,6 +58,22 @@ TASK_REFS_HELD_OUT: dict[str, tuple[str, ...]] = {
     "T12": ("the wiring job",),
     "T13": ("the wall paint job",),
     "T14": ("inspecting the construction site",),
+}
+TASK_REFS_HELD_OUT_2: dict[str, tuple[str, ...]] = {
+    "T1": ("the conduit haul",),
+    "T2": ("bringing the window frames up",),
+    "T3": ("the window drop-off",),
+    "T4": ("getting the duct structural materials up",),
+    "T5": ("the duct haul",),
+    "T6": ("drilling the walls",),
+    "T7": ("putting in the electrical conduit",),
+    "T8": ("fitting the window frames",),
+    "T9": ("fitting the windows",),
+    "T10": ("the structural framing for the ducts",),
+    "T11": ("the HVAC ductwork installation",),
+    "T12": ("the cabling",),
+    "T13": ("the wall paint",),
+    "T14": ("the site walk-through inspection",),
 }
 TASK_VERBS: dict[str, str] = {
     "T1": "move the electrical conduit",
@@ -111,6 +129,16 @@ ROBOTS_HELD_OUT: dict[str, tuple[str, ...]] = {
     "R5": ("fine-manipulation robot{s} with a precise gripper",),
     "R6": ("paint-spraying robot{s}",),
     "R7": ("air-quality monitoring robot{s} with cameras",),
+}
+
+ROBOTS_HELD_OUT_2: dict[str, tuple[str, ...]] = {
+    "R1": ("cargo bot{s}", "robot{s} with a cargo box"),
+    "R2": ("heavy-duty precision robot{s} with both gripper types",),
+    "R3": ("suction-cup lifting robot{s}",),
+    "R4": ("heavy robot{s} with plain parallel grippers",),
+    "R5": ("light robot{s} with a precision gripper",),
+    "R6": ("spray-painting robot{s}",),
+    "R7": ("IAQ-sensing camera robot{s}",),
 }
 
 _HOUR_WORDS = {

@@ -29,6 +29,14 @@ PAPER_LLM_RESULTS: dict[str, tuple[float, float, float]] = {
 }
 """Constraint Accuracy, Parameter Accuracy, Correct Rate (%), the paper's 500 narratives."""
 SHOWN_MISSES = 12
+SET_NOTES: dict[str, str] = {
+    "tuned": "the rules were improved by reading their misses on these narratives from the "
+    "start (it also holds the paper's own example phrasings).",
+    "held-out": "written with the tuned set and not looked at in round 1; in round 2 its "
+    "misses were read and the rules improved, so it is no longer held out.",
+    "held-out-2": "written and committed before round 2 and never looked at while the rules "
+    "were changed: its misses were never used to change the rules. The honest figure.",
+}
 TYPE_NAMES = {
     0: "other (not a paper type)",
     1: "1 dependency",
@@ -106,16 +114,17 @@ def markdown(
         f"{info.n // 5} with 1-5 changes each), seed {info.seed}; the paper's catalogue "
         "(T1-T14, R1-R7) with six robots of each type.",
         "",
-        "## Two template sets, and why",
+        "## Template sets, and why",
         "",
-        "The generator phrases every change with one of two disjoint template sets "
-        "(`sitetwin.bench.narratives.templates`). **tuned**: the rules were improved by "
-        "reading their misses on these narratives (it also holds the paper's own example "
-        "phrasings). **held-out**: written together with the tuned set, before any tuning, "
-        "with its own sentence templates, fillers, connectors, distractor sentences, task "
-        "references, robot descriptions and duration styles; its misses were never used to "
-        "change the rules. The held-out figure is the honest one. Both sets are generated "
-        "text: hand-written site messages are harder (tests/nl holds those).",
+        "The generator phrases every change with one of three disjoint template sets "
+        "(`sitetwin.bench.narratives.templates`), each with its own sentence templates, "
+        "fillers, connectors, distractor sentences, task references, robot descriptions and "
+        "duration styles.",
+        "",
+        *(f"- **{name}**: {SET_NOTES[name]}" for name in scores if name in SET_NOTES),
+        "",
+        "The author of the rules wrote all three sets: held out means *not tuned on*, not "
+        "*unknown*. Generated text is not hand-written text (tests/nl holds those).",
         "",
         "## Results (mean over the five groups)",
         "",

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["HELD_OUT", "TEMPLATE_SETS", "TUNED", "TemplateSet"]
+__all__ = ["HELD_OUT", "HELD_OUT_2", "TEMPLATE_SETS", "TUNED", "TemplateSet"]
 
 
 @dataclass(frozen=True)
@@ -40,8 +40,9 @@ class TemplateSet:
     distractors: tuple[str, ...]
     hour_styles: tuple[str, ...]
     count_styles: tuple[str, ...]
-    held_out_names: bool
-    """Also use the held-out task references and robot descriptions (``phrases``)."""
+    names: str = ""
+    """Which extra task references and robot descriptions it also uses (``phrases``):
+    "" none, "held-out" or "held-out-2"."""
 
 
 TUNED = TemplateSet(
@@ -117,7 +118,7 @@ TUNED = TemplateSet(
     ),
     hour_styles=("digits", "words", "minutes"),
     count_styles=("words",),
-    held_out_names=False,
+    names="",
 )
 
 HELD_OUT = TemplateSet(
@@ -195,7 +196,80 @@ HELD_OUT = TemplateSet(
     ),
     hour_styles=("minute-words", "short", "words"),
     count_styles=("digits", "words"),
-    held_out_names=True,
+    names="held-out",
 )
 
-TEMPLATE_SETS: dict[str, TemplateSet] = {t.name: t for t in (TUNED, HELD_OUT)}
+HELD_OUT_2 = TemplateSet(
+    name="held-out-2",
+    dependency_add=(
+        "{succ} has to come after {pred} now",
+        "nobody starts {succ} before {pred} is signed off",
+        "{pred} needs to be out of the way before {succ}",
+        "!put {pred} before {succ} in the sequence",
+        "{succ} depends on {pred} from now on",
+    ),
+    dependency_remove=(
+        "{succ} and {pred} are no longer linked",
+        "{succ} may now go ahead before {pred} is complete",
+    ),
+    duration=(
+        "{task} is now estimated at {hours}",
+        "{task} will run for {hours} this time",
+        "!plan on {hours} for {task}",
+        "the {worker} expects {task} to need {hours}",
+        "{task} has been re-estimated: {hours}",
+        "because of the extra checks, {task} will need {hours}",
+    ),
+    shift_later=(
+        "{task} is running {hours} late",
+        "!hold {task} for {hours}",
+        "the start of {task} has moved {hours} later",
+        "the {worker} phoned to say they are {hours} behind",
+        "{task} cannot begin for another {hours}",
+    ),
+    shift_earlier=(
+        "{task} may begin {hours} ahead of plan",
+        "we can kick off {task} {hours} sooner",
+    ),
+    robots_fewer_one=(
+        "{robot} is out of commission",
+        "we had to send {robot} back to the depot",
+    ),
+    robots_fewer_many=(
+        "{n} {robots} are out of commission",
+        "{n} {robots} went back to the depot",
+        "we have {n} fewer {robots} today",
+    ),
+    robots_more_one=(
+        "an extra {robot_bare} is now on site",
+        "one additional {robot_bare} was brought in",
+    ),
+    robots_more_many=(
+        "{n} extra {robots} are now on site",
+        "we brought in {n} more {robots}",
+    ),
+    conflict=(
+        "{a} and {b} must be kept apart in time",
+        "{a} may not overlap with {b}",
+        "there is only one crew for {a} and {b}, so they can't run together",
+    ),
+    fillers=(
+        "just a heads-up,",
+        "for the record,",
+        "as discussed at the stand-up,",
+        "the foreman reports that",
+        "quick note from the site office:",
+    ),
+    connectors=(". Next, ", "; also, ", ". Plus, ", ". One more thing: ", ". And "),
+    distractors=(
+        "The scaffold passed its weekly check.",
+        "Visitors must sign in at the gate.",
+        "The forecast says light rain after lunch.",
+    ),
+    hour_styles=("digits", "short", "minute-words"),
+    count_styles=("words", "digits"),
+    names="held-out-2",
+)
+"""Written before the rules were tuned on ``held-out`` (round 2) and never tuned on."""
+
+TEMPLATE_SETS: dict[str, TemplateSet] = {t.name: t for t in (TUNED, HELD_OUT, HELD_OUT_2)}
