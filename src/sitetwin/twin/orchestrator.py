@@ -30,7 +30,7 @@ import hashlib
 import logging
 import time
 import uuid
-from collections.abc import AsyncIterator, Awaitable, Callable, Mapping, Sequence
+from collections.abc import AsyncGenerator, Awaitable, Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from pydantic import BaseModel, ConfigDict
@@ -41,7 +41,7 @@ from sitetwin.errors import InputError, InvalidValueError, SiteTwinError, Unknow
 from sitetwin.fleet.adapter import DisruptionKind, RobotAdapter, RobotReport, TaskOrder
 from sitetwin.plan.check import PlanViolationError, assert_valid
 from sitetwin.plan.frozen import EPS
-from sitetwin.solver import SolveOptions, solve
+from sitetwin.solver import SolveOptions, Status, solve
 from sitetwin.twin.asrun import as_run_plan, grid_round, grid_up
 from sitetwin.twin.diff import diff_plans
 from sitetwin.twin.dispatch import PlanOrder, ready_to_dispatch, waits_for
@@ -71,6 +71,7 @@ from sitetwin.twin.events import (
 from sitetwin.twin.ingest import report_event, report_key
 from sitetwin.twin.intervene import preview_changes, preview_text
 from sitetwin.twin.materials import DELIVERY_CAPABILITIES, materials_of
+from sitetwin.twin.repair import greedy_replan
 from sitetwin.twin.state import (
     InterventionState,
     InterventionStatus,
@@ -199,7 +200,7 @@ class Site:
         """Stored events after revision ``since``."""
         return self.store.events(self.id, since=since, limit=limit)
 
-    async def follow(self, since: int = 0) -> AsyncIterator[Event]:
+    async def follow(self, since: int = 0) -> AsyncGenerator[Event, None]:
         """Every event after ``since``, then each new one as it is stored (for SSE)."""
         rev = since
         while True:
@@ -602,22 +603,27 @@ class Site:
         result = await asyncio.to_thread(
             solve, project, self.options.solve, previous=baseline, at_hours=at
         )
-        if result.plan is None:
+        plan, status, note = result.plan, result.status.value, ""
+        if plan is None and result.status is Status.UNKNOWN:
+            # No first solution in the time limit (large sites): a greedy plan beats none.
+            plan = greedy_replan(project, self.options.solve, baseline, at)
+            status, note = "greedy", " (greedy: the solver found no plan in time)"
+        if plan is None:
             raise ReplanError(f"{reason}: {result.message or result.status.value}")
         try:
-            assert_valid(project, result.plan, previous=baseline, at_hours=at)
+            assert_valid(project, plan, previous=baseline, at_hours=at)
         except PlanViolationError as e:
             self.invalid_plans += 1
-            raise ReplanError(f"{reason}: the solver's plan was refused: {e}") from e
+            raise ReplanError(f"{reason}: the {status} plan was refused: {e}") from e
         return PlanAdopted(
             version=self._state.version + 1,
-            reason=reason,
-            plan=result.plan,
-            diff=diff_plans(self._state.plan, result.plan),
+            reason=reason + note,
+            plan=plan,
+            diff=diff_plans(self._state.plan, plan),
             at_hours=at,
             baseline=baseline,
-            status=result.status.value,
-            objective=result.objective,
+            status=status,
+            objective=result.objective if plan is result.plan else None,
             solve_s=round(result.wall_s, 4),
         )
 
