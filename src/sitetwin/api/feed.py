@@ -2,7 +2,8 @@
 
 Each stream subscribes first, then catches up from the database, then takes live events
 from its queue, skipping what it has sent: so it misses nothing and repeats nothing. A
-stream that falls too far behind is told to catch up from the database again.
+stream that falls too far behind is told to catch up from the database again. The reader
+only runs while someone listens: without streams a site pays nothing for it.
 """
 
 from __future__ import annotations
@@ -44,27 +45,41 @@ class Feed:
         self._queues: set[asyncio.Queue[Outgoing]] = set()
         self._task: asyncio.Task[None] | None = None
 
-    def start(self) -> None:
-        self._task = asyncio.create_task(self._pump(self.site.state.revision))
-
     async def _pump(self, since: int) -> None:
-        async for event in self.site.follow(since=since):
-            item = outgoing(event)
+        try:
+            async for event in self.site.follow(since=since):
+                item = outgoing(event)
+                for q in list(self._queues):
+                    try:
+                        q.put_nowait(item)
+                    except asyncio.QueueFull:
+                        while not q.empty():
+                            q.get_nowait()
+                        q.put_nowait(LAGGING)
+        except Exception:
+            log.exception("site %s: the event feed stopped", self.site.id)
             for q in list(self._queues):
-                try:
-                    q.put_nowait(item)
-                except asyncio.QueueFull:
-                    while not q.empty():
-                        q.get_nowait()
+                with contextlib.suppress(asyncio.QueueFull):
                     q.put_nowait(LAGGING)
+            raise
 
     def subscribe(self) -> asyncio.Queue[Outgoing]:
+        """A queue of the events stored from now on (start the reader if it sleeps)."""
         q: asyncio.Queue[Outgoing] = asyncio.Queue(self.queue_size)
         self._queues.add(q)
+        self.ensure_running()
         return q
+
+    def ensure_running(self) -> None:
+        """Start the reader if it is not running (first stream, or after a failure)."""
+        if self._queues and (self._task is None or self._task.done()):
+            self._task = asyncio.create_task(self._pump(self.site.state.revision))
 
     def unsubscribe(self, q: asyncio.Queue[Outgoing]) -> None:
         self._queues.discard(q)
+        if not self._queues and self._task is not None:
+            self._task.cancel()
+            self._task = None
 
     @property
     def clients(self) -> int:
@@ -73,6 +88,6 @@ class Feed:
     async def close(self) -> None:
         if self._task is not None:
             self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
+            with contextlib.suppress(BaseException):
                 await self._task
             self._task = None

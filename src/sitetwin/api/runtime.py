@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import importlib
 import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -35,6 +36,13 @@ __all__ = ["Runtime", "SiteExistsError", "SiteHandle"]
 log = logging.getLogger(__name__)
 
 STOP_GRACE_S = 2.0
+
+
+def _warm_up() -> None:
+    """Import the natural-language reader now: compiling its patterns takes seconds, and the
+    first text intervention would otherwise stall every site and request meanwhile."""
+    with contextlib.suppress(ImportError):
+        importlib.import_module("sitetwin.nl")
 
 
 class SiteExistsError(InputError):
@@ -83,6 +91,7 @@ class Runtime:
 
     async def start(self) -> None:
         """Open every saved site and every boot site (a boot config replaces a saved one)."""
+        await asyncio.to_thread(_warm_up)
         boot = {config.id: (config, project) for config, project in self.boot}
         for config in self.registry.all():
             if config.id not in boot:
@@ -113,7 +122,6 @@ class Runtime:
             self.registry.save(config)
             schedule_operator(site, config.fleet.scenario.operator)
             handle = SiteHandle(config=config, site=site, sim=sim, feed=Feed(site))
-            handle.feed.start()
             handle.task = asyncio.create_task(self._run(handle), name=f"site {config.id}")
             self.handles[config.id] = handle
             self.failed.pop(config.id, None)

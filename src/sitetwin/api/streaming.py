@@ -69,6 +69,7 @@ async def event_stream(
             while True:  # live, until something is missing
                 item = await queue.get()
                 if item is LAGGING or item.revision > last + 1:
+                    handle.feed.ensure_running()
                     break
                 if item.revision <= last:
                     continue

@@ -25,6 +25,7 @@ from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.bench.scale import scale_cmd
 from sitetwin.bench.solvers import SOLVERS
 from sitetwin.bench.stats import summarize
+from sitetwin.bench.twin import twin_cmd
 from sitetwin.solver import SolveOptions
 
 __all__ = ["bench_app"]
@@ -247,3 +248,4 @@ bench_app.command("psplib")(psplib_cmd)
 bench_app.command("mspsp")(mspsp_cmd)
 bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
+bench_app.command("twin")(twin_cmd)
