@@ -11,6 +11,7 @@ from sitetwin.changes import SetDeadline
 from sitetwin.domain import paper_case_study
 from sitetwin.errors import InvalidValueError, UnknownIdError
 from sitetwin.fleet.adapter import DisruptionKind
+from sitetwin.fleet.scenario import parse_scenario
 from sitetwin.fleet.sim import SimFleet
 from sitetwin.twin.errors import ReplanError, SiteNotReadyError, UnknownSiteError
 from sitetwin.twin.events import Event
@@ -19,6 +20,7 @@ from sitetwin.twin.orchestrator import Site, TwinService
 from sitetwin.twin.run import run_site
 from sitetwin.twin.state import fold
 from sitetwin.twin.store import EventStore
+from sitetwin.twin.triggers import Tolerance
 from twin.twin_support import OPTIONS, audit_plans
 
 
@@ -147,3 +149,36 @@ def test_a_paced_run_completes(db_url: str) -> None:
     assert summary.wall_s > 0.4  # 5+ site hours at 10 h/s
     with EventStore(db_url) as store:
         assert all(not found for _, found in audit_plans(store.events("default")))
+
+
+def test_a_paused_robot_holds_its_task(db_url: str) -> None:
+    async def go() -> None:
+        async with Open(db_url) as site:
+            with pytest.raises(UnknownIdError) as e:
+                await site.pause_robot("R0-0")
+            assert e.value.field == "robot"
+            order = site.state.tasks["T6"].order
+            assert order is not None
+            (worker,) = order.robots
+            await site.pause_robot(worker)
+            stalled = await site.run()  # virtual time: everything else, then nothing
+            assert not stalled.complete
+            assert site.state.robots[worker].paused
+            assert site.state.tasks["T6"].progress == 0.0
+            assert site.state.tasks["T7"].status.value == "uninitiated"
+            await site.resume_robot(worker)
+            summary = await site.run()
+            assert summary.complete and not site.state.robots[worker].paused
+
+    asyncio.run(go())
+
+
+def test_the_overrun_tolerance_is_configurable(db_url: str) -> None:
+    slow = parse_scenario("disruptions:\n  - {at: 0, kind: task_slow, task: T10, factor: 1.3}\n")
+    strict = OPTIONS.model_copy(update={"tolerance": Tolerance(fraction=0.05, min_hours=0.05)})
+    loose = OPTIONS.model_copy(update={"tolerance": Tolerance(fraction=0.5, min_hours=0.5)})
+    tight = run_site(paper_case_study(), db_url, site="strict", scenario=slow, options=strict)
+    relaxed = run_site(paper_case_study(), db_url, site="loose", scenario=slow, options=loose)
+    assert any("T10 overran" in r for r in tight.replan_reasons)
+    assert not any("overran" in r for r in relaxed.replan_reasons)
+    assert tight.complete and relaxed.complete

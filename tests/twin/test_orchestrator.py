@@ -65,7 +65,12 @@ def test_disruptions_trigger_replans_and_the_run_still_completes(db_url: str) ->
     )
     assert summary.complete
     reasons = " | ".join(summary.replan_reasons)
-    for expected in ("material M-T5 is late", "text change", "R2-1 is error", "R2-1 is back"):
+    for expected in (
+        "material M-T5 is late",
+        "text change",
+        "R2-1 is down (error)",
+        "R2-1 is back",
+    ):
         assert expected in reasons
     assert "overran" in reasons  # T10 runs 1.6x as long
     assert summary.plan_versions >= 6

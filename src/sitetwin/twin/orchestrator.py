@@ -80,9 +80,6 @@ from sitetwin.twin.state import (
     TwinState,
     fold,
 )
-from sitetwin.twin.state import (
-    apply as apply_event,
-)
 from sitetwin.twin.store import Appended, EventStore, check_site_id
 from sitetwin.twin.triggers import Tolerance, next_overrun, replan_triggers
 
@@ -218,20 +215,7 @@ class Site:
         self, data: EventData, *, at: float | None = None, key: str | None = None
     ) -> Appended:
         """Store an event and fold it in; returns the stored one (existing for a known key)."""
-        stored = self.store.append(
-            self.id, data, at_hours=self.now() if at is None else at, key=key
-        )
-        if stored.event.revision > self._state.revision:
-            if stored.event.revision != self._state.revision + 1:
-                # Someone else wrote to this site: catch up from the log.
-                self._state = fold(
-                    self.store.events(self.id, since=self._state.revision), self._state
-                )
-            else:
-                self._state = apply_event(self._state, stored.event)
-            self._changed.set()
-            self._changed = asyncio.Event()
-        return stored
+        return self._append_many([(data, self.now() if at is None else at, key)])[0]
 
     def _append_many(self, items: Sequence[tuple[EventData, float, str | None]]) -> list[Appended]:
         """Store several events in one transaction and fold them in."""
@@ -241,14 +225,20 @@ class Site:
         fresh = [a.event for a in stored if not a.duplicate]
         if fresh:
             if fresh[0].revision != self._state.revision + 1:
+                # Someone else wrote to this site: catch up from the log.
                 self._state = fold(
                     self.store.events(self.id, since=self._state.revision), self._state
                 )
             else:
                 self._state = fold(fresh, self._state)
-            self._changed.set()
-            self._changed = asyncio.Event()
+            self._wake_readers()
         return stored
+
+    def _wake_readers(self) -> None:
+        """Tell ``follow`` readers (and an idle ``run``) that the log grew."""
+        self._changed.set()
+        self._changed = asyncio.Event()
+        self._poke.set()
 
     def _key_seen(self, key: str | None) -> Event | None:
         return self.store.by_key(self.id, key) if key is not None else None
@@ -480,8 +470,9 @@ class Site:
 
     async def confirm_intervention(self, intervention: str) -> PlanVersion | None:
         """Apply a pending intervention's changes and replan (None if it was confirmed
-        already). Raises ``InterventionError`` if it was rejected, has no changes, or its
-        changes no longer apply; ``ReplanError`` if they leave no plan."""
+        already). Raises ``InterventionError`` if it is unknown, was rejected or has no
+        changes, the change's own typed error if it no longer applies, and ``ReplanError``
+        if it leaves no plan; in each case nothing is stored."""
         async with self._lock:
             i = self._intervention(intervention)
             if i.status is InterventionStatus.CONFIRMED:
@@ -567,6 +558,21 @@ class Site:
             if adopted is None:
                 raise ReplanError(self._state.last_replan_failure or "no plan found")
             return adopted
+
+    async def pause_robot(self, robot: str) -> None:
+        """Hold a robot where it is (its team's task keeps its progress); the robot reports
+        ``paused`` and takes no new orders until ``resume_robot``."""
+        self._robot(robot)
+        await self.fleet.pause(robot)
+
+    async def resume_robot(self, robot: str) -> None:
+        """Let a paused robot carry on."""
+        self._robot(robot)
+        await self.fleet.resume(robot)
+
+    def _robot(self, rid: str) -> None:
+        if rid not in self._state.robots:
+            raise UnknownIdError(f"unknown robot {rid!r}", field="robot")
 
     def _intervention(self, iid: str) -> InterventionState:
         i = self._state.interventions.get(iid)

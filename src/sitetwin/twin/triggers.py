@@ -79,7 +79,7 @@ def _robots(state: TwinState) -> Iterable[Trigger]:
         up = r.status in UP_STATUSES
         if not up and not r.down:
             yield Trigger(
-                reason=f"robot {rid} is {r.status.value}", changes=(RobotDown(robot=rid),)
+                reason=f"robot {rid} is down ({r.status.value})", changes=(RobotDown(robot=rid),)
             )
         elif up and r.down and r.down_source == "fleet":
             yield Trigger(reason=f"robot {rid} is back", changes=(RobotUp(robot=rid),))
