@@ -38,7 +38,7 @@ def test_a_bad_scenario_exits_2_naming_the_field(
 def test_the_module_starts_in_a_subprocess(tmp_path: Path) -> None:
     db = f"sqlite:///{tmp_path / 'sub.db'}"
     done = subprocess.run(
-        [sys.executable, "-m", "sitetwin.twin.run", "--db", db, "--speed", "max"],
+        [sys.executable, "-W", "error", "-m", "sitetwin.twin.run", "--db", db, "--speed", "max"],
         capture_output=True,
         text=True,
         timeout=120,

@@ -5,6 +5,7 @@
     state         ``TwinState`` = ``fold(events)``; ``apply(state, event)``
     orchestrator  ``Site`` (one site's loop), ``TwinService`` (many sites), ``TwinOptions``
     run           ``run_site`` / ``python -m sitetwin.twin.run``: a site end to end with the sim
+                  (import it from ``sitetwin.twin.run``, so ``-m`` runs it cleanly)
 
 Data flows one way: the fleet reports, the twin stores and folds, the solver plans, the
 checker verifies, the twin dispatches. Nothing here renders anything.
@@ -23,7 +24,6 @@ from sitetwin.twin.errors import (
 from sitetwin.twin.events import ChangeSource, Event, EventData, Preview, event_adapter
 from sitetwin.twin.materials import Material, materials_of
 from sitetwin.twin.orchestrator import RunSummary, Site, TwinOptions, TwinService, state_digest
-from sitetwin.twin.run import run_site, run_site_async
 from sitetwin.twin.state import (
     ElementStatus,
     InterventionStatus,
@@ -76,7 +76,5 @@ __all__ = [
     "event_adapter",
     "fold",
     "materials_of",
-    "run_site",
-    "run_site_async",
     "state_digest",
 ]
