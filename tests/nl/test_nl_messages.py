@@ -450,6 +450,43 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The drywall panel delivery and the brick delivery can't both use the cart at once.",
         [conflict("M6", "M1")],
     ),
+    # --- round 2 (phrasings the held-out narratives showed missing), in other words
+    (
+        "case",
+        "The site inspection is blocked by the HVAC duct installation now.",
+        [dep("T11", "T14")],
+    ),
+    (
+        "case",
+        "Drilling has become a prerequisite for the conduit delivery.",
+        [dep("T6", "T1")],
+    ),
+    (
+        "case",
+        "The wiring is free to start regardless of the conduit installation.",
+        [RemoveDependency(task="T7", successor="T12")],
+    ),
+    (
+        "case",
+        "Only one of painting and drilling at any one time, please.",
+        [conflict("T13", "T6")],
+    ),
+    ("big", "Three spraying robots were dropped off this morning.", [count("R6", 3)]),
+    ("big", "We took delivery of two more cargo robots.", [count("R1", 2)]),
+    ("big", "The depot lent us another inspection robot.", [count("R7", 1)]),
+    ("big", "Two sprayers have been pulled for maintenance.", [count("R6", -2)]),
+    ("big", "We're short one cargo robot today.", [count("R1", -1)]),
+    ("case", "The inspection won't get going for another 20 minutes.", [shift("T14", 1 / 3)]),
+    ("case", "The painter won't be on site for another hour.", [shift("T13", 1)]),
+    ("case", "The window frame delivery now runs to 45 minutes.", [dur("T2", 0.75)]),
+    ("case", "Budget 3 hours for the wiring.", [dur("T12", 3)]),
+    ("case", "Allow 2 hours for moving the windows up to level 4.", [dur("T3", 2)]),
+    ("case", "The duct install will need a full 3 hours.", [dur("T11", 3)]),
+    (
+        "case",
+        "Painting now runs to 2 hours - and the wiring is delayed by 30 minutes.",
+        [dur("T13", 2), shift("T12", 0.5)],
+    ),
     # --- a third trade
     ("facade", "roof tiles delivery is 1h late", [shift("F1", 1)]),
     ("facade", "laying the roof tiles takes 5 hours", [dur("F3", 5)]),

@@ -19,6 +19,8 @@ _CONNECTORS = (
     r"|\band\s+also\b|\band\s+additionally\b|\badditionally\b|\bhowever\b|\bmoreover\b"
     r"|\bfurthermore\b|\bmeanwhile\b|\bin\s+addition\b|\bon\s+top\s+of\s+that\b"
     r"|\bapart\s+from\s+that\b|\bon\s+the\s+other\s+hand\b|\bwhereas\b|\bbut\b|\bwhile\b|\bwhilst\b"
+    # "X - and Y": a spaced dash before a conjunction ("drilling - 45 min" is one clause)
+    r"|\s-+\s+(?:and|also|plus|but|then|so)\b"
 )
 _LINE = r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
 """A blank line, or a line break before a list item: emails and lists are made of them."""

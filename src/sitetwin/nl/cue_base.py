@@ -93,7 +93,7 @@ class Spec:
 HEDGE = (
     r"(?:(?:about|around|roughly|approximately|approx\.?|some|nearly|almost|at\s+least|up\s+to"
     r"|only|just|now|maybe|probably|likely|an\s+estimated|a\s+total\s+of|a\s+good|well\s+over"
-    r"|over|under|possibly|perhaps|easily|exactly|another|a\s+further)\s+)*"
+    r"|over|under|possibly|perhaps|easily|exactly|another|a\s+further|a\s+full|full)\s+)*"
 )
 PLACEHOLDERS = {
     "§TD": TIME_OR_DURATION,

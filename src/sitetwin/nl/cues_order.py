@@ -43,6 +43,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(DEP, pattern(r"\bonly\s+(?:after|once|when)\b")),
+    # "the inspection is now blocked until the window delivery is done"
+    Spec(DEP, pattern(r"\b(?:blocked|held)\s+(?:until|till|by|on)\b")),
     Spec(
         DEP,
         pattern(
@@ -67,8 +69,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
     Spec(
         DEP,
         pattern(
-            r"\b(?:is|are)\s+(?:now\s+)?(?:a\s+)?(?:prerequisite|predecessor|precondition"
-            r"|requirement)\s+(?:for|of|to)\b"
+            r"\b(?:is|are|has\s+become|have\s+become|becomes|become|will\s+be)\s+(?:now\s+)?"
+            r"(?:a\s+)?(?:prerequisite|predecessor|precondition|requirement)\s+(?:for|of|to)\b"
         ),
         pred_first=True,
     ),
@@ -100,7 +102,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
     Spec(
         Kind.DEP_REMOVE,
         pattern(
-            r"\b(?:can|may|could)\s+(?:now\s+|also\s+)?(?:start|begin|go\s+ahead|proceed|run"
+            r"\b(?:can|may|could|(?:is|are)\s+(?:now\s+)?(?:free|allowed|able|cleared)\s+to)\s+"
+            r"(?:now\s+|also\s+)?(?:start|begin|go\s+ahead|proceed|run"
             r"|be\s+done|happen|take\s+place)\s+(?:before|without\s+waiting\s+for"
             r"|independently\s+of|regardless\s+of|ahead\s+of)\b"
         ),
@@ -127,6 +130,14 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"\btoo\s+(?:noisy|loud|dusty|dirty|dangerous|risky|close|crowded|messy)\s+to\s+"
             r"(?:run|work|happen|be\s+done|go\s+on|take\s+place)\s+(?:alongside|with|next\s+to"
             r"|near|during|while|at\s+the\s+same\s+time\s+as)\b"
+        ),
+    ),
+    # "only one of drilling and wiring can be on the go at any time"
+    Spec(
+        CON,
+        pattern(
+            r"\bonly\s+one\s+of\b(?=[^;.]{0,90}?\b(?:at\s+(?:any\s+one|any|a|one|the\s+same)\s+time"
+            r"|at\s+once|simultaneously|in\s+parallel|together|on\s+the\s+go)\b)"
         ),
     ),
     # "the panel delivery and the brick delivery can't both use the cart"

@@ -20,6 +20,9 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|r[au]n\s+out\s+of\s+(?:power|battery|charge|juice)|not\s+charged|uncharged"
             r"|(?:battery|batteries)\s+(?:is\s+|are\s+|went\s+|ran\s+)?(?:dead|flat|empty|drained)"
             r"|(?:flat|dead|empty|drained)\s+batter(?:y|ies)"
+            r"|pulled\s+(?:for|off\s+for)\s+(?:maintenance|repairs?|service|servicing|inspection)"
+            r"|pulled\s+(?:off\s+site|out\s+of\s+service|from\s+service)"
+            r"|(?:are|is|we're|we\s+are|we're\s+now|running)\s+short(?:\s+of)?(?=\s+\S+\s+\S)"
             r"|under\s+(?:maintenance|repair)|needs?\s+(?:a\s+)?(?:repairs?|fixing|servicing"
             r"|maintenance|a\s+service)|(?:is|are)\s+(?:both\s+|all\s+)?(?:charging|recharging)"
             r"|(?:in|out)\s+for\s+(?:repairs?|maintenance|service|servicing)"
@@ -36,8 +39,10 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_ADDED,
         pattern(
             r"\b(?:(?:has|have|had|was|were|got|is|are|been|be)\s+(?:been\s+|being\s+)?)?"
-            r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received)\b"
+            r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received|lent|loaned"
+            r"|borrowed)\b"
             r"|\b(?:was|were|been|got|get|being|be)\s+delivered\b"
+            r"|\b(?:dropped\s+off|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"
         ),
         strong=True,
     ),

@@ -63,6 +63,8 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"\s+(?:total|in\s+total|overall|altogether|all\s+in)\b"
         ),
     ),
+    # "the delivery now runs to two hours"
+    Spec(D, pattern(r"\b(?:runs?|running|goes|going)\s+to\s+§H(?P<v>§D)(?!\s+(?:late|behind))")),
     # "wiring 2h -> 3h", "drilling 1h (was 30 min)"
     Spec(D, pattern(r"(?:§D|§N)\s*(?:->|=>|\u2192)\s*(?P<v>§D)")),
     Spec(
@@ -195,7 +197,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         S,
         pattern(
-            rf"\b(?:{CANT}|unable\s+to|isn't\s+able\s+to)\s+(?:be\s+)?(?:[a-z]+\s+)?(?:for|in)\s+"
+            rf"\b(?:{CANT}|unable\s+to|isn't\s+able\s+to)\s+(?:be\s+)?(?:[a-z]+\s+){{0,2}}(?:for|in)\s+"
             r"(?:the\s+(?:next|first)\s+)?§H(?P<v>§D)"
         ),
     ),

@@ -102,6 +102,7 @@ _DURATION_NAMED = (
     r"|(?P<a4>\d+)h(?P<m4>\d\d)"
     r"|(?P<half>half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?hour|half\s+of\s+an\s+hour)"
     r"|(?P<tq>three[\s-]quarters?\s+of\s+an\s+hour)"
+    r"|(?P<ah>another\s+hour)"
     r"|(?P<q>(?:(?:a|one)[\s-]+)?quarter(?:\s+of)?(?:\s+an)?[\s-]+hour)"
     rf"|(?P<a6>{_N})\s*-?\s*(?P<x6>{_X})?{_H}"
     rf"|(?P<a7>{NUMBER}|a\s+couple\s+of)\s*-?\s*(?P<x7>{_X})?{_M}"
@@ -244,6 +245,8 @@ def parse_duration(text: str) -> Duration | None:
         hours = 0.5
     elif g["tq"] is not None:
         hours = 0.75
+    elif g["ah"] is not None:
+        hours, extra = 1.0, True
     elif g["q"] is not None:
         hours = 0.25
     elif g["a6"] is not None:

@@ -21,7 +21,7 @@ _COUNT_BEFORE = re.compile(
     r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
     rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
     r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
-    r"|fifth)\s+)?$"
+    r"|fifth)\s+)?(?:[a-z]+-)?$"  # "two *paint-*spraying robots": a modifier the name lacks
 )
 
 

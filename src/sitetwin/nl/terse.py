@@ -64,10 +64,15 @@ def terse_cues(
 
 
 _FOR = re.compile(r"\s+(?:for|on)\s+(?:the\s+|our\s+|this\s+|that\s+)?")
-_REASON = re.compile(r"\s*(?:$|[,;.!)]|\band\b|\b(?:b/c|because|due|since|as|so)\b)")
+_REASON = re.compile(
+    r"(?:\s+(?:over|up|down|out|off|in|back|across))?"  # "bringing the windows *over*"
+    r"(?:\s+(?:to|on|in|at|of)\s+(?:the\s+)?[a-z0-9]+(?:\s+\d+)?){0,2}"  # "*to the floor*"
+    r"\s*(?:job|task|work)?\s*(?:from\s+now\s+on|going\s+forward|today|now|instead|in\s+total)?"
+    r"\s*(?:$|[,;.!)]|\band\b|\b(?:b/c|because|due|since|as|so)\b)"
+)
 _LEAD = re.compile(
     r"(?:^|[:(,-]\s*|\b(?:approx\.?|about|around|roughly|another|an\s+extra|extra|got|have"
-    r"|get|gets|has|had)\s+)$"
+    r"|get|gets|has|had|budget|allow|reserve|plan\s+on|plan\s+for|set\s+aside|give|schedule)\s+)$"
 )
 
 
