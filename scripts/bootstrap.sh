@@ -27,6 +27,14 @@ if [ -z "$PY" ]; then
     apt_install python3 python3-venv python3-dev
     PY=python3
 fi
+# The VDA 5050 robot-bus tests run a real MQTT broker (Debian's mosquitto) on a free port.
+if ! command -v mosquitto >/dev/null 2>&1 && [ ! -x /usr/sbin/mosquitto ]; then
+    if [ "$(id -u)" -eq 0 ]; then
+        apt_install mosquitto
+    else
+        echo "bootstrap: the VDA 5050 tests need Debian's mosquitto (apt-get install mosquitto)" >&2
+    fi
+fi
 if [ ! -x .venv/bin/python ]; then
     "$PY" -m venv .venv 2>/dev/null || { apt_install python3-venv; rm -rf .venv; "$PY" -m venv .venv; }
 fi

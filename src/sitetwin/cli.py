@@ -23,6 +23,7 @@ from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
 from sitetwin.errors import SiteTwinError
+from sitetwin.fleet.vda5050.cli import robot_emulator_cmd
 from sitetwin.nl.cli import nl_command
 from sitetwin.plan.check import check as check_plan
 from sitetwin.plan.gantt import svg_gantt, text_gantt
@@ -44,6 +45,7 @@ err = Console(stderr=True, highlight=False)
 app.add_typer(bench_app, name="bench")
 app.command("nl")(nl_command)
 app.add_typer(ifc_app, name="ifc")
+app.command("robot-emulator")(robot_emulator_cmd)
 
 ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]

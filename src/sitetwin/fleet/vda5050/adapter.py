@@ -1,0 +1,695 @@
+"""``VdaAdapter``: the twin's ``RobotAdapter`` for vehicles that speak VDA 5050 2.x over MQTT.
+
+Out: each ``TaskOrder`` becomes one VDA 5050 order per team member (``orders`` explains the
+gather/release updates that make a team start together); ``cancel`` is a ``cancelOrder``,
+``pause``/``resume`` are ``startPause``/``stopPause`` instant actions. An order goes to a vehicle
+once it has reported a state with no order under way (its first node is where it stands); until
+the vehicle's state shows an update it is resent — after ``resend_after_s``, when we reconnect
+to the broker, and when the vehicle comes back ONLINE.
+
+In: ``state``, ``connection`` and ``factsheet`` of every vehicle in the fleet file. Each
+message is parsed, checked against the VDA 5050 schema of its version, matched to its topic's
+vehicle and dropped if we saw its (headerId, timestamp) already; anything wrong is logged and
+counted in ``stats.rejected``, never raised. States become reports (``team`` for the task
+reports, a ``RobotStateReport`` when status, pause or task change, or position/battery after
+``robot_report_interval_s``); connection OFFLINE / CONNECTIONBROKEN (the last will) or no
+message for ``silence_timeout_s`` mark the robot offline, and fail the task it was running
+(after ``offline_grace_s`` for a broken connection: a broker restart breaks them all).
+
+Report keys are derived from what they say (``vda:T7#1:finished``), so the same fact seen
+again after a reconnect or a restart is one report to the twin.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import logging
+import time
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from sitetwin.domain.models import Project
+from sitetwin.errors import UnknownIdError
+from sitetwin.fleet.adapter import (
+    DisruptionKind,
+    DisruptionNotice,
+    MaterialReport,
+    MaterialStatus,
+    RobotReport,
+    RobotStateReport,
+    RobotStatus,
+    TaskFailedReport,
+    TaskFinishedReport,
+    TaskOrder,
+    TaskProgressReport,
+    TaskStartedReport,
+)
+from sitetwin.fleet.sim import STORAGE
+from sitetwin.fleet.vda5050.actions import task_stops
+from sitetwin.fleet.vda5050.clock import SiteClock
+from sitetwin.fleet.vda5050.fleetfile import ActionRule, robot_type_of
+from sitetwin.fleet.vda5050.link import Link
+from sitetwin.fleet.vda5050.messages import (
+    Headers,
+    StateView,
+    encode,
+    instant_action,
+    instant_actions_body,
+    parse_state,
+)
+from sitetwin.fleet.vda5050.orders import StartNode, build_route, order_body
+from sitetwin.fleet.vda5050.schema import check_message, message_errors
+from sitetwin.fleet.vda5050.settings import VdaSettings
+from sitetwin.fleet.vda5050.team import Member, Team, TeamEvent
+from sitetwin.fleet.vda5050.topics import Topic, VehicleId, parse_topic, subscription, topic_name
+
+__all__ = ["AdapterStats", "VdaAdapter"]
+
+log = logging.getLogger(__name__)
+
+_WATCH_S = 0.25
+
+
+@dataclass
+class AdapterStats:
+    """Counters of what went over the bus (for tests, logs and benchmarks)."""
+
+    received: int = 0
+    rejected: int = 0
+    duplicates: int = 0
+    orders_sent: int = 0
+    orders_resent: int = 0
+    instant_actions_sent: int = 0
+    reconnects: int = 0
+    reasons: deque[str] = field(default_factory=lambda: deque(maxlen=50))
+
+
+@dataclass
+class _Vehicle:
+    robot: str
+    id: VehicleId
+    version: str
+    legacy: bool
+    rules: list[ActionRule]
+    online: bool | None = None
+    """None until we hear of it."""
+    last_heard: float = 0.0
+    state: StateView | None = None
+    supported: frozenset[str] | None = None
+    team: str | None = None
+    fatal: frozenset[str] = frozenset()
+    reported: tuple[RobotStatus, bool, str | None] | None = None
+    reported_at: float = 0.0
+    reported_where: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    cleanup_at: float = 0.0
+    lost_at: float | None = None
+    """When its connection broke (monotonic), while the grace to come back runs."""
+    lost_why: str = ""
+    report_due: bool = False
+    """A position/battery change held back by ``robot_report_interval_s``."""
+    seen: deque[tuple[Topic, int, str]] = field(default_factory=lambda: deque(maxlen=64))
+
+
+class VdaAdapter:
+    """A fleet of VDA 5050 vehicles behind the ``RobotAdapter`` protocol."""
+
+    def __init__(
+        self,
+        settings: VdaSettings,
+        *,
+        project: Project | None = None,
+        materials: Iterable[str] = (),
+        running: Iterable[TaskOrder] = (),
+    ) -> None:
+        self.settings = settings
+        self.fleet = settings.fleet
+        self.clock = SiteClock(settings.speed, settings.epoch)
+        self.stats = AdapterStats()
+        self._vehicles: dict[str, _Vehicle] = {}
+        self._by_id: dict[VehicleId, _Vehicle] = {}
+        for v in self.fleet.vehicles(project):
+            self._vehicle(v.robot)
+        self._teams: dict[str, Team] = {}
+        self._by_vda: dict[str, str] = {}
+        self._queue: deque[RobotReport] = deque()
+        self._inflight: dict[str, RobotReport] = {}
+        self._arrived = asyncio.Event()
+        self._headers = Headers()
+        self._materials = list(materials)
+        self._running = list(running)
+        self._seq = 0
+        self._link: Link | None = None
+        self._watch: asyncio.Task[None] | None = None
+        self._began = 0.0
+        self._closed = False
+
+    # -- RobotAdapter --------------------------------------------------------------------------
+
+    def now_hours(self) -> float:
+        return self.clock.now_hours()
+
+    async def dispatch(self, order: TaskOrder) -> None:
+        self._start()
+        if order.order_id in self._teams:
+            return
+        team = Team(order, self.settings.order_namespace + order.order_id)
+        self._teams[order.order_id] = team
+        self._by_vda[team.vda_order_id] = order.order_id
+        for rid in order.robots:
+            self._vehicle(rid).team = order.order_id
+        self._send_pending(team)
+
+    async def cancel(self, order_id: str) -> None:
+        self._start()
+        team = self._teams.get(order_id)
+        if team is None or not team.active:
+            return
+        team.ended = "cancelled"
+        for m in team.members.values():
+            v = self._vehicle(m.robot)
+            if v.team == order_id:
+                v.team = None
+            if m.route is not None:
+                self._cancel_on(v)
+            self._report_robot(v)
+
+    async def pause(self, robot: str) -> None:
+        self._start()
+        self._instant(self._known(robot), [instant_action("startPause")])
+
+    async def resume(self, robot: str) -> None:
+        self._start()
+        self._instant(self._known(robot), [instant_action("stopPause")])
+
+    async def next_report(self, until_hours: float | None = None) -> RobotReport | None:
+        self._start()
+        while not self._queue:
+            if self._closed:
+                return None
+            timeout = None
+            if until_hours is not None:
+                timeout = (until_hours - self.now_hours()) * 3600.0 / self.clock.speed
+                if timeout <= 0:
+                    return None
+            self._arrived.clear()
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(self._arrived.wait(), timeout)
+        report = self._queue.popleft()
+        self._inflight[report.key] = report
+        return report
+
+    async def ack(self, key: str) -> None:
+        self._inflight.pop(key, None)
+
+    async def close(self) -> None:
+        self._closed = True
+        self._arrived.set()
+        if self._watch is not None:
+            self._watch.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._watch
+            self._watch = None
+        if self._link is not None:
+            link, self._link = self._link, None
+            await asyncio.to_thread(link.stop)
+
+    # -- extras --------------------------------------------------------------------------------
+
+    async def connect(self, timeout_s: float | None = None) -> None:
+        """Connect now (every other call connects lazily); ``BrokerError`` if we cannot."""
+        self._start()
+        assert self._link is not None
+        await self._link.wait_connected(timeout_s or self.settings.connect_timeout_s)
+
+    def track(self, order: TaskOrder) -> None:
+        """Follow an order that is already running (sent before a restart) without resending."""
+        if order.order_id in self._teams:
+            return
+        team = Team.tracked(order, self.settings.order_namespace + order.order_id)
+        team.started = True
+        self._teams[order.order_id] = team
+        self._by_vda[team.vda_order_id] = order.order_id
+        for rid in order.robots:
+            self._vehicle(rid).team = order.order_id
+
+    def online(self, robot: str) -> bool:
+        v = self._vehicles.get(robot)
+        return bool(v is not None and v.online)
+
+    def vehicle_state(self, robot: str) -> StateView | None:
+        """The last state a robot's vehicle reported (None if none yet)."""
+        v = self._vehicles.get(robot)
+        return v.state if v is not None else None
+
+    @property
+    def connected(self) -> bool:
+        return self._link is not None and self._link.connected
+
+    # -- setup ---------------------------------------------------------------------------------
+
+    def _start(self) -> None:
+        if self._link is not None or self._closed:
+            return
+        fleet = self.fleet
+        self._link = Link(
+            self.settings.broker,
+            on_message=self._on_message,
+            on_connect=self._on_connect,
+            subscriptions=[
+                subscription(fleet.interface_name, fleet.protocol_version, t)
+                for t in (Topic.CONNECTION, Topic.STATE, Topic.FACTSHEET)
+            ],
+        )
+        self._link.start()
+        self._began = time.monotonic()
+        self._watch = asyncio.get_running_loop().create_task(self._watchdog())
+        for m in self._materials:
+            self._emit(
+                MaterialReport,
+                key=f"vda:material:{m}:on-site",
+                material=m,
+                status=MaterialStatus.DELIVERED,
+                location=STORAGE,
+            )
+        for order in self._running:
+            self.track(order)
+
+    def _vehicle(self, robot: str) -> _Vehicle:
+        v = self._vehicles.get(robot)
+        if v is None:
+            spec = self.fleet.type_spec(robot_type_of(robot))
+            v = _Vehicle(
+                robot=robot,
+                id=self.fleet.vehicle_id(robot),
+                version=self.fleet.version_for(robot),
+                legacy=spec.legacy_instant_actions,
+                rules=list(spec.actions),
+            )
+            self._vehicles[robot] = v
+            self._by_id[v.id] = v
+        return v
+
+    def _known(self, robot: str) -> _Vehicle:
+        if robot not in self._vehicles:
+            raise UnknownIdError(f"unknown robot {robot!r}", field="robot")
+        return self._vehicles[robot]
+
+    # -- reports -------------------------------------------------------------------------------
+
+    def _next_seq(self) -> int:
+        self._seq = max(self._seq + 1, time.time_ns() // 1000)
+        return self._seq
+
+    def _hours(self, unix: float | None) -> float:
+        now = self.now_hours()
+        return now if unix is None else min(now, self.clock.hours_at(unix))
+
+    def _emit(self, make: Any, *, key: str, at_unix: float | None = None, **fields: Any) -> None:
+        report: RobotReport = make(
+            key=key, seq=self._next_seq(), at_hours=self._hours(at_unix), **fields
+        )
+        self._queue.append(report)
+        self._arrived.set()
+
+    def _status(self, v: _Vehicle) -> RobotStatus:
+        if not v.online or v.state is None:
+            return RobotStatus.OFFLINE
+        s = v.state
+        team = self._teams.get(v.team) if v.team else None
+        if s.fatal:
+            return RobotStatus.ERROR
+        if s.working or (team is not None and team.started and team.active):
+            return RobotStatus.WORKING
+        if s.charging:
+            return RobotStatus.CHARGING
+        return RobotStatus.IDLE
+
+    def _report_robot(self, v: _Vehicle, *, at_unix: float | None = None) -> None:
+        if v.online is None or (v.online and v.state is None):
+            return  # nothing known yet (an ONLINE vehicle reports its state next)
+        team = self._teams.get(v.team) if v.team else None
+        task = team.order.task if team is not None and team.started and team.active else None
+        status = self._status(v)
+        s = v.state
+        paused = bool(s and s.paused and v.online)
+        what = (status, paused, task)
+        x = s.x if s and s.x is not None else v.reported_where[0]
+        y = s.y if s and s.y is not None else v.reported_where[1]
+        battery = s.battery if s and s.battery is not None else v.reported_where[2]
+        now = time.monotonic()
+        if what == v.reported:
+            px, py, pb = v.reported_where
+            moved = abs(x - px) + abs(y - py) >= 1.0 or abs(battery - pb) >= 0.02
+            if not moved:
+                return
+            if now - v.reported_at < self.settings.robot_report_interval_s:
+                v.report_due = True  # the watchdog sends it when the interval is over
+                return
+        v.report_due = False
+        seq = self._next_seq()
+        v.reported, v.reported_at, v.reported_where = what, now, (x, y, battery)
+        self._queue.append(
+            RobotStateReport(
+                key=f"vda:{v.robot}:state:{seq}",
+                seq=seq,
+                at_hours=self._hours(at_unix),
+                robot=v.robot,
+                status=status,
+                x=x,
+                y=y,
+                battery=battery,
+                task=task,
+                paused=paused,
+            )
+        )
+        self._arrived.set()
+
+    # -- sending -------------------------------------------------------------------------------
+
+    def _publish(self, v: _Vehicle, topic: Topic, body: dict[str, Any]) -> None:
+        message = self._headers.wrap(v.id, topic, v.version, body)
+        check_message(topic, message)  # we never send what the schema refuses
+        assert self._link is not None
+        name = topic_name(self.fleet.interface_name, v.version, v.id, topic)
+        self._link.publish(name, encode(message))
+
+    def _instant(self, v: _Vehicle, actions: list[dict[str, Any]]) -> None:
+        self._publish(v, Topic.INSTANT_ACTIONS, instant_actions_body(actions, legacy=v.legacy))
+        self.stats.instant_actions_sent += 1
+
+    def _send_order(self, v: _Vehicle, m: Member, update: int, *, resend: bool = False) -> None:
+        assert m.route is not None
+        self._publish(v, Topic.ORDER, order_body(m.route, update))
+        m.sent = max(m.sent, update)
+        m.sent_at = time.monotonic()
+        if resend:
+            self.stats.orders_resent += 1
+        else:
+            self.stats.orders_sent += 1
+
+    def _send_pending(self, team: Team) -> None:
+        """Send update 0 to every member that has none yet and whose vehicle is free."""
+        if not team.active or team.released:
+            return
+        for m in team.members.values():
+            v = self._vehicle(m.robot)
+            s = v.state
+            if m.route is not None or not v.online or s is None or s.busy_with_order():
+                continue
+            stops = task_stops(team.order, m.robot, team.vda_order_id, v.rules, v.supported)
+            start = StartNode(s.last_node_id or f"start:{v.robot}", s.x, s.y, s.map_id)
+            m.route = build_route(team.vda_order_id, start, stops, self.fleet)
+            self._send_order(v, m, 0)
+
+    def _resend(self, v: _Vehicle | None = None, *, due_only: bool) -> None:
+        """Send again each order update not yet confirmed (of one vehicle, or all)."""
+        now = time.monotonic()
+        for team in self._teams.values():
+            if not team.active:
+                continue
+            for m in team.members.values():
+                if m.route is None or m.acked >= m.sent or m.tracked:
+                    continue
+                if v is not None and m.robot != v.robot:
+                    continue
+                if due_only and now - m.sent_at < self.settings.resend_after_s:
+                    continue
+                mv = self._vehicle(m.robot)
+                if mv.online:
+                    self._send_order(mv, m, m.sent, resend=True)
+
+    # -- receiving -----------------------------------------------------------------------------
+
+    def _reject(self, what: str, why: str) -> None:
+        self.stats.rejected += 1
+        self.stats.reasons.append(f"{what}: {why}")
+        log.warning("vda5050: rejected %s: %s", what, why)
+
+    def _on_message(self, topic: str, payload: bytes) -> None:
+        self.stats.received += 1
+        try:
+            self._handle(topic, payload)
+        except Exception as e:  # a message must never take the adapter down
+            log.exception("vda5050: error handling %s", topic)
+            self._reject(topic, f"internal error: {e}")
+
+    def _handle(self, topic: str, payload: bytes) -> None:
+        fleet = self.fleet
+        where = parse_topic(topic, fleet.interface_name, fleet.protocol_version)
+        if where is None:
+            self._reject(topic, "not a VDA 5050 topic of this interface")
+            return
+        vid, sub = where
+        v = self._by_id.get(vid)
+        if v is None:
+            self._reject(topic, f"unknown vehicle {vid}")
+            return
+        if not payload and sub is Topic.CONNECTION:
+            return  # a retained message being cleared
+        try:
+            message = json.loads(payload)
+        except (UnicodeDecodeError, json.JSONDecodeError) as e:
+            self._reject(topic, f"not JSON: {e}")
+            return
+        errors = message_errors(sub, message)
+        if errors:
+            self._reject(topic, "; ".join(errors))
+            return
+        if (message["manufacturer"], message["serialNumber"]) != vid:
+            self._reject(topic, "manufacturer/serialNumber differ from the topic")
+            return
+        mark = (sub, int(message["headerId"]), str(message["timestamp"]))
+        if mark in v.seen:
+            self.stats.duplicates += 1
+            return
+        v.seen.append(mark)
+        if message["version"] != v.version and sub is not Topic.FACTSHEET:
+            v.version = str(message["version"])  # answer in the version the vehicle speaks
+        if sub is Topic.CONNECTION:
+            self._on_connection(v, message)
+        elif sub is Topic.STATE:
+            self._on_state(v, parse_state(message))
+        elif sub is Topic.FACTSHEET:
+            self._on_factsheet(v, message)
+
+    def _on_connect(self) -> None:
+        assert self._link is not None
+        if self._link.connects > 1:
+            self.stats.reconnects += 1
+            log.info("vda5050: reconnected to %s; resending", self.settings.broker.url)
+            now = time.monotonic()
+            for v in self._vehicles.values():
+                v.last_heard = max(v.last_heard, now)  # we were deaf, not they silent
+            self._resend(due_only=False)
+
+    def _on_connection(self, v: _Vehicle, message: dict[str, Any]) -> None:
+        state = message["connectionState"]
+        if state == "ONLINE":
+            was = v.online
+            v.online = True
+            v.last_heard = time.monotonic()
+            v.lost_at = None
+            if v.supported is None:
+                self._instant(v, [instant_action("factsheetRequest")])
+            if was is not True:
+                self._resend(v, due_only=False)
+                self._report_robot(v)
+            return
+        why = "offline" if state == "OFFLINE" else "disconnected (connection broken)"
+        if v.online is None or self.settings.offline_grace_s <= 0:
+            self._lose(v, why)
+        elif v.online and v.lost_at is None:
+            v.lost_at, v.lost_why = time.monotonic(), why
+
+    def _lose(self, v: _Vehicle, why: str) -> None:
+        v.lost_at = None
+        if v.online is False:
+            return
+        v.online = False
+        log.warning("vda5050: robot %s is %s", v.robot, why)
+        team = self._teams.get(v.team) if v.team else None
+        if team is not None:
+            team.lose(v.robot, f"robot {v.robot} is {why}", time.time())
+            self._after(team)
+        self._report_robot(v)
+
+    def _on_factsheet(self, v: _Vehicle, message: dict[str, Any]) -> None:
+        actions = message.get("protocolFeatures", {}).get("agvActions", [])
+        v.supported = frozenset(str(a.get("actionType")) for a in actions)
+        log.info("vda5050: %s supports %s", v.robot, ", ".join(sorted(v.supported)))
+
+    def _on_state(self, v: _Vehicle, s: StateView) -> None:
+        if v.state is not None and s.at_unix < v.state.at_unix - 1e-3:
+            self.stats.duplicates += 1  # older than what we know: arrived late
+            return
+        v.state = s
+        v.last_heard = time.monotonic()
+        v.lost_at = None
+        if v.online is not True:
+            v.online = True
+            self._resend(v, due_only=False)
+        fatal = frozenset(e.type for e in s.fatal)
+        if fatal and not v.fatal:
+            self._emit(
+                DisruptionNotice,
+                key=f"vda:{v.robot}:breakdown:{s.header_id}:{s.at_unix}",
+                at_unix=s.at_unix,
+                disruption=DisruptionKind.ROBOT_BREAKDOWN,
+                robot=v.robot,
+                detail="; ".join(f"{e.type}: {e.description}" for e in s.fatal),
+            )
+        elif v.fatal and not fatal:
+            self._emit(
+                DisruptionNotice,
+                key=f"vda:{v.robot}:repaired:{s.header_id}:{s.at_unix}",
+                at_unix=s.at_unix,
+                disruption=DisruptionKind.ROBOT_REPAIRED,
+                robot=v.robot,
+                detail=f"robot {v.robot} has no fatal error any more",
+            )
+        v.fatal = fatal
+        team = self._teams.get(v.team) if v.team else None
+        if team is not None:
+            team.observe(v.robot, s)
+            if fatal:
+                team.lose(v.robot, f"robot {v.robot} broke down", s.at_unix)
+            self._after(team)
+        self._clean_up(v, s)
+        self._report_robot(v, at_unix=s.at_unix)
+        pending = self._teams.get(v.team) if v.team else None
+        if pending is not None:
+            self._send_pending(pending)
+
+    def _clean_up(self, v: _Vehicle, s: StateView) -> None:
+        """Cancel an order of ours the vehicle still works on though we gave it up."""
+        oid = self._by_vda.get(s.order_id)
+        team = self._teams.get(oid) if oid else None
+        if team is None or team.ended in (None, "finished") or not s.busy_with_order():
+            return
+        if time.monotonic() - v.cleanup_at >= self.settings.resend_after_s and v.online:
+            self._cancel_on(v)
+
+    def _cancel_on(self, v: _Vehicle) -> None:
+        v.cleanup_at = time.monotonic()
+        self._instant(v, [instant_action("cancelOrder")])
+
+    def _after(self, team: Team) -> None:
+        """Act on what a team's members just reported."""
+        for e in team.events():
+            self._team_event(team, e)
+
+    def _team_event(self, team: Team, e: TeamEvent) -> None:
+        order = team.order
+        oid = order.order_id
+        if e.kind == "release":
+            for m in team.members.values():
+                self._send_order(self._vehicle(m.robot), m, 1)
+            return
+        if e.kind == "started":
+            self._emit(
+                TaskStartedReport,
+                key=f"vda:{oid}:started",
+                at_unix=e.at_unix,
+                order_id=oid,
+                task=order.task,
+                robots=order.robots,
+            )
+            if order.material:
+                self._emit(
+                    MaterialReport,
+                    key=f"vda:{oid}:carried",
+                    at_unix=e.at_unix,
+                    material=order.material,
+                    status=MaterialStatus.CARRIED,
+                    robots=order.robots,
+                )
+            for rid in order.robots:
+                self._report_robot(self._vehicle(rid), at_unix=e.at_unix)
+            return
+        if e.kind == "progress":
+            self._emit(
+                TaskProgressReport,
+                key=f"vda:{oid}:progress:{round(e.fraction * 1000)}",
+                at_unix=e.at_unix,
+                order_id=oid,
+                task=order.task,
+                fraction=e.fraction,
+            )
+            return
+        if e.kind == "finished":
+            self._emit(
+                TaskFinishedReport,
+                key=f"vda:{oid}:finished",
+                at_unix=e.at_unix,
+                order_id=oid,
+                task=order.task,
+                robots=order.robots,
+            )
+            if order.material:
+                self._emit(
+                    MaterialReport,
+                    key=f"vda:{oid}:delivered",
+                    at_unix=e.at_unix,
+                    material=order.material,
+                    status=MaterialStatus.DELIVERED,
+                    location=order.destination or f"{order.task} drop-off",
+                )
+        else:
+            log.warning("vda5050: task %s (%s) failed: %s", order.task, oid, e.reason)
+            self._emit(
+                TaskFailedReport,
+                key=f"vda:{oid}:failed",
+                at_unix=e.at_unix,
+                order_id=oid,
+                task=order.task,
+                robots=order.robots,
+                reason=e.reason,
+            )
+            if order.material and team.started:
+                self._emit(
+                    MaterialReport,
+                    key=f"vda:{oid}:dropped",
+                    at_unix=e.at_unix,
+                    material=order.material,
+                    status=MaterialStatus.DELIVERED,
+                    location=f"dropped during {order.task}",
+                )
+        for rid in order.robots:
+            v = self._vehicle(rid)
+            if v.team == oid:
+                v.team = None
+            if v.state is not None:
+                self._clean_up(v, v.state)
+            self._report_robot(v, at_unix=e.at_unix)
+
+    # -- time-driven ---------------------------------------------------------------------------
+
+    async def _watchdog(self) -> None:
+        """Silence, resends and vehicles never heard of, a few times a second."""
+        while True:
+            await asyncio.sleep(_WATCH_S)
+            try:
+                self._watch_once()
+            except Exception:
+                log.exception("vda5050: watchdog")
+
+    def _watch_once(self) -> None:
+        if not self.connected:
+            return  # we hear nothing: that says nothing about the vehicles
+        now = time.monotonic()
+        timeout = self.settings.silence_timeout_s
+        for v in self._vehicles.values():
+            if v.lost_at is not None and now - v.lost_at >= self.settings.offline_grace_s:
+                self._lose(v, v.lost_why)
+            elif v.online and now - v.last_heard > timeout:
+                self._lose(v, f"silent for {now - v.last_heard:.0f} s")
+            elif v.online is None and now - self._began > timeout:
+                v.online = True  # so that _lose reports it
+                self._lose(v, "not heard of since the start")
+            elif v.report_due and now - v.reported_at >= self.settings.robot_report_interval_s:
+                self._report_robot(v)
+        self._resend(due_only=True)

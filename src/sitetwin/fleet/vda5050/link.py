@@ -1,0 +1,241 @@
+"""One MQTT connection (paho-mqtt in its own network thread), bridged into an asyncio loop.
+
+paho reconnects by itself after the broker goes away; every (re)connect resubscribes and
+calls ``on_connect`` so the owner can resend what was not acknowledged. Callbacks run on the
+asyncio loop, never on paho's thread, so the owner needs no locks. QoS 1 throughout.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import ssl
+import uuid
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import paho.mqtt.client as mqtt
+from paho.mqtt.enums import CallbackAPIVersion
+from paho.mqtt.properties import Properties
+from paho.mqtt.reasoncodes import ReasonCode
+
+from sitetwin.errors import SiteTwinError
+from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
+
+__all__ = ["BrokerError", "Link", "Will"]
+
+log = logging.getLogger(__name__)
+
+QOS = 1
+
+
+class _ClosingSSLSocket(ssl.SSLSocket):
+    """Closes itself when the TLS handshake fails (paho would leave it open)."""
+
+    def do_handshake(self, block: bool = False) -> None:
+        try:
+            super().do_handshake(block)
+        except BaseException:
+            self.close()
+            raise
+
+
+def _tls_context(tls: TlsSettings) -> ssl.SSLContext:
+    ctx = ssl.create_default_context(cafile=str(tls.ca_file) if tls.ca_file else None)
+    if tls.cert_file is not None:
+        ctx.load_cert_chain(str(tls.cert_file), str(tls.key_file) if tls.key_file else None)
+    if tls.insecure:
+        ctx.check_hostname = False
+    ctx.sslsocket_class = _ClosingSSLSocket
+    return ctx
+
+
+class BrokerError(SiteTwinError):
+    """The broker cannot be reached or refused us (bad credentials, TLS, ACL)."""
+
+
+@dataclass(frozen=True)
+class Will:
+    """The last will the broker publishes if this connection breaks without a goodbye."""
+
+    topic: str
+    payload: bytes
+    retain: bool = True
+
+
+class Link:
+    """A QoS 1 MQTT session that survives broker restarts. See the module docstring."""
+
+    def __init__(
+        self,
+        broker: BrokerSettings,
+        *,
+        on_message: Callable[[str, bytes], None],
+        on_connect: Callable[[], None] | None = None,
+        on_disconnect: Callable[[str], None] | None = None,
+        subscriptions: Sequence[str] = (),
+        will: Will | None = None,
+        client_id: str | None = None,
+        loop: asyncio.AbstractEventLoop | None = None,
+    ) -> None:
+        self.broker = broker
+        self._loop = loop or asyncio.get_running_loop()
+        self._on_message = on_message
+        self._on_connect = on_connect
+        self._on_disconnect = on_disconnect
+        self._subscriptions = list(subscriptions)
+        self.client_id = client_id or f"sitetwin-{uuid.uuid4().hex[:12]}"
+        self.connected = False
+        self.connects = 0
+        self.last_error: str | None = None
+        self._up = asyncio.Event()
+        self._refusal = asyncio.Event()
+        self._started = False
+        c = mqtt.Client(
+            CallbackAPIVersion.VERSION2,
+            client_id=self.client_id,
+            clean_session=True,
+            protocol=mqtt.MQTTv311,
+        )
+        if broker.username is not None:
+            password = broker.password.get_secret_value() if broker.password else None
+            c.username_pw_set(broker.username, password)
+        if broker.tls is not None:
+            c.tls_set_context(_tls_context(broker.tls))
+            if broker.tls.insecure:
+                c.tls_insecure_set(True)
+        if will is not None:
+            c.will_set(will.topic, will.payload, qos=QOS, retain=will.retain)
+        c.reconnect_delay_set(1, broker.reconnect_max_s)
+        c.on_connect = self._paho_connect
+        c.on_disconnect = self._paho_disconnect
+        c.on_message = self._paho_message
+        c.on_connect_fail = self._paho_connect_fail
+        self._client = c
+
+    # -- control (asyncio side) ----------------------------------------------------------------
+
+    def start(self) -> None:
+        """Connect in the background (retrying until the broker answers)."""
+        if self._started:
+            return
+        self._started = True
+        self._client.connect_async(self.broker.host, self.broker.port, self.broker.keepalive_s)
+        self._client.loop_start()
+
+    async def wait_connected(self, timeout_s: float) -> None:
+        """Return once connected; ``BrokerError`` with the reason as soon as the broker refuses
+        us (credentials, ACL), or after the timeout if it never answers."""
+        waits = [asyncio.ensure_future(e.wait()) for e in (self._up, self._refusal)]
+        try:
+            await asyncio.wait(waits, timeout=timeout_s, return_when=asyncio.FIRST_COMPLETED)
+        finally:
+            for w in waits:
+                w.cancel()
+            await asyncio.gather(*waits, return_exceptions=True)
+        if not self._up.is_set():
+            why = self.last_error or "no answer"
+            raise BrokerError(f"cannot connect to the MQTT broker at {self.broker.url}: {why}")
+
+    def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
+        """Send at QoS 1; while disconnected paho queues it (owners resend on reconnect too)."""
+        self._client.publish(topic, payload, qos=QOS, retain=retain)
+
+    def publish_and_wait(
+        self, topic: str, payload: bytes, *, retain: bool = False, timeout_s: float = 2.0
+    ) -> None:
+        """Send and wait (blocking) until the broker has it; for goodbyes before a disconnect."""
+        info = self._client.publish(topic, payload, qos=QOS, retain=retain)
+        if self.connected:
+            with contextlib.suppress(RuntimeError, ValueError):
+                info.wait_for_publish(timeout_s)
+
+    def stop(self) -> None:
+        """Disconnect cleanly (no last will) and end the network thread. Blocks briefly."""
+        if not self._started:
+            return
+        self._started = False
+        self._client.disconnect()
+        self._client.loop_stop()
+        self.connected = False
+
+    def drop(self) -> None:
+        """End the connection without a goodbye, as a crash would: the broker sends the will.
+
+        Blocks up to a second (paho's network loop notices the stop between reads).
+        """
+        if not self._started:
+            return
+        self._started = False
+        self._client.loop_stop()
+        sock = self._client.socket()
+        if sock is not None:
+            sock.close()
+        self.connected = False
+
+    # -- paho's thread -------------------------------------------------------------------------
+
+    def _post(self, fn: Callable[..., None], *args: object) -> None:
+        with contextlib.suppress(RuntimeError):  # the loop is closed: we are shutting down
+            self._loop.call_soon_threadsafe(fn, *args)
+
+    def _paho_connect(
+        self,
+        client: mqtt.Client,
+        _userdata: object,
+        _flags: mqtt.ConnectFlags,
+        reason: ReasonCode,
+        _properties: Properties | None,
+    ) -> None:
+        if reason.is_failure:
+            self._post(self._refused, str(reason))
+            return
+        if self._subscriptions:
+            client.subscribe([(s, QOS) for s in self._subscriptions])
+        self._post(self._connected)
+
+    def _paho_connect_fail(self, _client: mqtt.Client, _userdata: object) -> None:
+        self._post(self._failed)
+
+    def _paho_disconnect(
+        self,
+        _client: mqtt.Client,
+        _userdata: object,
+        _flags: mqtt.DisconnectFlags,
+        reason: ReasonCode,
+        _properties: Properties | None,
+    ) -> None:
+        self._post(self._disconnected, str(reason))
+
+    def _paho_message(self, _client: mqtt.Client, _userdata: object, msg: mqtt.MQTTMessage) -> None:
+        self._post(self._on_message, msg.topic, bytes(msg.payload))
+
+    # -- back on the loop ----------------------------------------------------------------------
+
+    def _refused(self, reason: str) -> None:
+        self.last_error = f"refused: {reason}"
+        self._refusal.set()
+        log.warning(
+            "mqtt %s: broker %s refused the connection: %s", self.client_id, self.broker.url, reason
+        )
+
+    def _failed(self) -> None:
+        self.last_error = "connection failed (nothing listening, network, or TLS handshake)"
+
+    def _connected(self) -> None:
+        self.connected = True
+        self.connects += 1
+        self.last_error = None
+        self._up.set()
+        if self._on_connect is not None:
+            self._on_connect()
+
+    def _disconnected(self, reason: str) -> None:
+        was = self.connected
+        self.connected = False
+        self._up.clear()
+        if was:
+            log.info("mqtt %s: lost the broker at %s (%s)", self.client_id, self.broker.url, reason)
+        if self._on_disconnect is not None:
+            self._on_disconnect(reason)

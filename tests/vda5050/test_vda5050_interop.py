@@ -1,0 +1,234 @@
+"""The paper case study run by the twin's orchestrator over a real broker, with vehicles in
+other processes: the two cargo robots are third-party virtual AGVs (vda-5050-lib 1.4.0 in
+Node.js), the rest are our emulator. A second run disrupts the emulated robots (a breakdown
+and repair, a vehicle whose connection drops) and still completes.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from sitetwin.domain import paper_case_study
+from sitetwin.domain.models import Project
+from sitetwin.fleet.vda5050 import VdaSettings, make_adapter
+from sitetwin.fleet.vda5050.topics import Topic
+from sitetwin.plan.check import check
+from sitetwin.solver import SolveOptions
+from sitetwin.twin.events import PlanAdopted
+from sitetwin.twin.materials import materials_of
+from sitetwin.twin.orchestrator import RunSummary, TwinOptions, TwinService
+from sitetwin.twin.state import TwinState, apply
+from sitetwin.twin.store import EventStore
+from vda5050.bus import (
+    Broker,
+    Observer,
+    Proc,
+    new_interface,
+    run,
+    start_emulator,
+    start_virtual_agvs,
+    write_fleet,
+)
+
+SPEED = 1200.0
+"""Site hours per real hour: the 5.25 h case study takes about 16 s of real time."""
+
+OPTIONS = TwinOptions(solve=SolveOptions(workers=1, seed=0, time_limit_s=10))
+
+R1_ACTIONS = [
+    {
+        "when": "delivery",
+        "do": [
+            {
+                "type": "pick",
+                "at": "pickup",
+                "share": 0.4,
+                "parameters": {
+                    "stationType": "floor",
+                    "loadType": "EPAL",
+                    "duration": "{duration_s}",
+                },
+            },
+            {
+                "type": "drop",
+                "at": "destination",
+                "share": 0.4,
+                "parameters": {
+                    "stationType": "floor",
+                    "loadType": "EPAL",
+                    "duration": "{duration_s}",
+                },
+            },
+        ],
+    },
+    {"when": "any", "do": [{"type": "noop", "parameters": {"duration": "{duration_s}"}}]},
+]
+
+
+def _fleet_types(project: Project, third_party: bool) -> dict[str, Any]:
+    types: dict[str, Any] = {}
+    for name in project.robot_types:
+        count = project.count(name)
+        if count == 0:
+            continue
+        types[name] = {"count": count}
+        if name == "R1" and third_party:
+            types[name] = {
+                "count": count,
+                "manufacturer": "vda5050-lib",
+                "emulated": False,
+                "legacy_instant_actions": True,
+                "actions": R1_ACTIONS,
+            }
+    return types
+
+
+def _audit(events: list[Any]) -> list[str]:
+    state = TwinState()
+    problems: list[str] = []
+    for e in events:
+        if isinstance(e.data, PlanAdopted):
+            d = e.data
+            assert state.project is not None
+            if d.at_hours is None:
+                found = check(state.project, d.plan)
+            else:
+                found = check(state.project, d.plan, previous=d.baseline, at_hours=d.at_hours)
+            problems += [f"v{d.version}: {v.message}" for v in found]
+        state = apply(state, e)
+    return problems
+
+
+def _run_site(
+    broker: Broker, tmp: Path, *, third_party: bool, scenario: str | None, timeout_s: float
+) -> tuple[RunSummary, Observer, list[str], dict[str, int]]:
+    project = paper_case_study()
+    interface = new_interface()
+    fleet_path = tmp / "fleet.yaml"
+    fleet = write_fleet(fleet_path, interface, _fleet_types(project, third_party))
+    observer = Observer(broker, interface)
+    observer.start()
+    epoch = time.time()
+    procs: list[Proc] = []
+    try:
+        if third_party:
+            procs.append(
+                start_virtual_agvs(
+                    broker,
+                    interface,
+                    "vda5050-lib",
+                    ["R1-1", "R1-2"],
+                    time_lapse=SPEED,
+                    docks=[(0.0, 0.0), (2.0, 0.0)],
+                )
+            )
+        path = None
+        if scenario is not None:
+            path = tmp / "scenario.yaml"
+            path.write_text(scenario, encoding="utf-8")
+        procs.append(start_emulator(broker, fleet_path, speed=SPEED, epoch=epoch, scenario=path))
+        settings = VdaSettings(
+            broker=broker.settings(),
+            fleet=fleet,
+            speed=SPEED,
+            epoch=epoch,
+            offline_grace_s=0.5,
+            silence_timeout_s=5.0,
+        )
+
+        async def go() -> tuple[RunSummary, list[str], dict[str, int]]:
+            with EventStore(f"sqlite:///{tmp / 'twin.db'}") as store:
+                service = TwinService(store, OPTIONS)
+                adapter = make_adapter(
+                    settings, project=project, materials=[m.id for m in materials_of(project)]
+                )
+                try:
+                    await adapter.connect()
+                    site = await service.open_site("site", adapter, project)
+                    summary = await asyncio.wait_for(site.run(stop_when_stalled=False), timeout_s)
+                    stats = {
+                        "received": adapter.stats.received,
+                        "rejected": adapter.stats.rejected,
+                        "orders": adapter.stats.orders_sent,
+                        "resent": adapter.stats.orders_resent,
+                    }
+                    return summary, _audit(store.events("site")), stats
+                finally:
+                    await service.close()
+
+        summary, problems, stats = run(go())
+        return summary, observer, problems, stats
+    finally:
+        for p in procs:
+            p.stop()
+        observer.stop()
+
+
+def _action_types(observer: Observer, serials: set[str]) -> set[str]:
+    return {
+        a["actionType"]
+        for o in observer.of(Topic.ORDER)
+        if o["serialNumber"] in serials
+        for n in o["nodes"]
+        for a in n["actions"]
+    }
+
+
+@pytest.mark.usefixtures("npm_lib")
+def test_case_study_with_third_party_virtual_agvs(bus: Broker, tmp_path: Path) -> None:
+    summary, observer, problems, stats = _run_site(
+        bus, tmp_path, third_party=True, scenario=None, timeout_s=90
+    )
+    shown = {"complete", "actual_makespan_hours", "plan_versions", "events", "wall_s"}
+    print(f"\ninterop: {summary.model_dump_json(include=shown)} {stats}")
+    assert summary.complete
+    assert problems == []
+    assert summary.actual_makespan_hours is not None
+    assert summary.planned_makespan_hours == 5.25
+    assert observer.invalid == []
+    assert stats["rejected"] == 0
+    assert _action_types(observer, {"R1-1", "R1-2"}) == {"pick", "drop"}
+    assert _action_types(observer, {"R2-1", "R2-2", "R3-1", "R6-1", "R7-1"}) == {"sitetwinTask"}
+    finished = {
+        m["serialNumber"]
+        for m in observer.of(Topic.STATE)
+        for a in m["actionStates"]
+        if a["actionType"] == "drop" and a["actionStatus"] == "FINISHED"
+    }
+    assert finished == {"R1-1", "R1-2"}, "both virtual AGVs delivered"
+
+
+DISRUPTIONS = """
+disruptions:
+  - {at: 0.6, kind: robot_breakdown, robot: R2-1}
+  - {at: 1.6, kind: robot_repair, robot: R2-1}
+  - {at: 2.2, kind: robot_silent, robot: R2-2, mode: drop, for_hours: 0.6}
+  - {at: 0.3, kind: task_slow, task: T10, factor: 1.5}
+"""
+
+
+def test_case_study_survives_breakdown_and_a_vehicle_dropping_off(
+    bus: Broker, tmp_path: Path
+) -> None:
+    summary, observer, problems, _ = _run_site(
+        bus, tmp_path, third_party=False, scenario=DISRUPTIONS, timeout_s=90
+    )
+    shown = {"complete", "actual_makespan_hours", "plan_versions", "replan_reasons", "wall_s"}
+    print(f"\ndisrupted: {summary.model_dump_json(include=shown)}")
+    assert summary.complete
+    assert problems == []
+    assert summary.plan_versions >= 3
+    reasons = " ".join(summary.replan_reasons)
+    assert "R2-1" in reasons and "R2-2" in reasons
+    assert observer.invalid == []
+    wills = [
+        m
+        for m in observer.of(Topic.CONNECTION, "R2-2")
+        if m["connectionState"] == "CONNECTIONBROKEN"
+    ]
+    assert wills, "R2-2's last will was not published"
