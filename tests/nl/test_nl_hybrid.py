@@ -8,9 +8,9 @@ import pytest
 from fake_llm import FakeLLM, anthropic_tool, openai_answer
 from nl_catalogues import case_study
 
-from sitetwin.changes import SetDuration, ShiftStart
+from sitetwin.changes import AddDependency, SetDuration, ShiftStart
 from sitetwin.nl import interpret
-from sitetwin.nl.hybrid import unsure_regions
+from sitetwin.nl.hybrid import silent_clauses, unsure_regions
 from sitetwin.nl.llm import LLMConfigError
 
 
@@ -55,6 +55,38 @@ def test_a_sure_reading_asks_no_model() -> None:
         )  # fmt: skip
     assert result.change_list == [SetDuration(task="T6", hours=2)]
     assert llm.requests == []
+
+
+def test_a_silent_clause_goes_to_the_model_too() -> None:
+    text = "Drilling takes 2 hours. Painting goes after the inspection. Thanks, all!"
+    answer = {
+        "changes": [
+            {
+                "kind": "add_dependency",
+                "task": "T14",
+                "successor": "T13",
+                "evidence": "Painting goes after the inspection",
+            }
+        ],
+        "questions": [],
+    }
+    with FakeLLM(openai_answer(answer)) as llm:
+        result = interpret(
+            text, case_study(), backend="hybrid", api_key="k", base_url=llm.openai_url
+        )
+    assert result.change_list == [
+        SetDuration(task="T6", hours=2),
+        AddDependency(task="T14", successor="T13"),
+    ]
+    focus = llm.requests[0].body["messages"][1]["content"].split("FOCUS:", 1)[1]
+    assert '1. "painting goes after the inspection"' in focus.lower()
+    assert "thanks" not in focus.lower()  # names nothing of the project: not asked about
+
+
+def test_silent_clauses() -> None:
+    text = "Painting looks great. Everyone attended the toolbox talk. Is R1-2 down?"
+    result = interpret(text, case_study())
+    assert silent_clauses(text, case_study(), result) == [(0, len("Painting looks great"))]
 
 
 def test_an_unreachable_model_leaves_the_rules_reading() -> None:

@@ -1,9 +1,11 @@
 """``hybrid``: the rules read everything; a model re-reads only what the rules were unsure of.
 
-Unsure means a question, or a change below the confidence threshold. The model sees the
-whole text for context but is asked about those clauses only; its answer replaces the
-rules' reading there, and the merged list is checked once more as a whole. If the model
-cannot be reached, the rules' reading stands (questions and all) with a note saying so.
+Unsure means a question, a change below the confidence threshold, or a *silent* clause: one
+that names a task or robot of the project but yielded neither a change nor a question (the
+rules miss phrasings they do not know without a sound; the narrative benchmark shows it).
+The model sees the whole text for context but is asked about those clauses only; its
+answer replaces the rules' reading there, and the merged list is checked once more as a
+whole. If the model cannot be reached, the rules' reading stands with a note saying so.
 """
 
 from __future__ import annotations
@@ -11,19 +13,34 @@ from __future__ import annotations
 from sitetwin.domain.models import Project
 from sitetwin.nl.check import Draft, settle
 from sitetwin.nl.clauses import split_clauses
+from sitetwin.nl.linking import linker_for
 from sitetwin.nl.llm.backend import LLMReader
 from sitetwin.nl.llm.errors import LLMError
 from sitetwin.nl.model import Clarification, Interpretation
 from sitetwin.nl.rules import interpret_rules
 from sitetwin.nl.text import normalise
 
-__all__ = ["Hybrid", "unsure_regions"]
+__all__ = ["Hybrid", "silent_clauses", "unsure_regions"]
 
 Span = tuple[int, int]
 
 
 def _overlaps(a: Span, b: Span) -> bool:
     return a[0] < b[1] and b[0] < a[1]
+
+
+def silent_clauses(text: str, project: Project, read: Interpretation) -> list[Span]:
+    """Clauses that name a task or robot but gave no change and no question."""
+    normal = normalise(text)
+    linker = linker_for(project)
+    said = [e.span for e in read.changes] + [q.span for q in read.questions]
+    out: list[Span] = []
+    for c in split_clauses(normal):
+        if c.question or any(_overlaps((c.start, c.end), s) for s in said):
+            continue
+        if linker.robots(normal, c.start, c.end) or linker.tasks(normal, c.start, c.end):
+            out.append((c.start, c.end))
+    return out
 
 
 def unsure_regions(text: str, spans: list[Span]) -> list[Span]:
@@ -55,6 +72,7 @@ class Hybrid:
         first = interpret_rules(text, project)
         unsure = [q.span for q in first.questions]
         unsure += [e.span for e in first.changes if e.confidence < self.threshold]
+        unsure += silent_clauses(text, project, first)
         if not unsure:
             return first.model_copy(update={"backend": self.name})
         regions = unsure_regions(text, unsure)
