@@ -47,3 +47,12 @@ if ! ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 && ! command -v initdb 
         echo "bootstrap: the twin's PostgreSQL tests need Debian's postgresql (apt-get install postgresql)" >&2
     fi
 fi
+# The UI's browser tests and `sitetwin bench ui` drive Debian's Chromium through Playwright
+# (executable_path; Playwright's own browser download is never used).
+if [ ! -x /usr/lib/chromium/chromium ] && ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" -eq 0 ]; then
+        apt_install chromium
+    else
+        echo "bootstrap: the UI's browser tests need Debian's chromium (apt-get install chromium)" >&2
+    fi
+fi

@@ -31,6 +31,7 @@ from sitetwin.api.routes import (
     tokens,
 )
 from sitetwin.api.runtime import Runtime
+from sitetwin.ui import ui_router
 
 __all__ = ["DESCRIPTION", "create_app"]
 
@@ -85,4 +86,5 @@ def create_app(runtime: Runtime, settings: ApiSettings | None = None) -> FastAPI
         tokens,
     ):
         app.include_router(module.router)
+    app.include_router(ui_router)
     return app

@@ -26,6 +26,7 @@ from sitetwin.bench.scale import scale_cmd
 from sitetwin.bench.solvers import SOLVERS
 from sitetwin.bench.stats import summarize
 from sitetwin.bench.twin import twin_cmd
+from sitetwin.bench.ui import ui_cmd
 from sitetwin.solver import SolveOptions
 
 __all__ = ["bench_app"]
@@ -249,3 +250,4 @@ bench_app.command("mspsp")(mspsp_cmd)
 bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
 bench_app.command("twin")(twin_cmd)
+bench_app.command("ui")(ui_cmd)

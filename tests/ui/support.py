@@ -1,0 +1,95 @@
+"""Helpers of the UI tests: a served twin with tokens, a browser page that records console
+errors, waiting, and where screenshots go (``artifacts/ui/``, git-ignored)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TypeVar
+
+from playwright.sync_api import ConsoleMessage, Error, Page
+
+from sitetwin.api.auth import Role
+from sitetwin.api.registry import FleetConfig, SiteConfig
+from sitetwin.api.runtime import Runtime
+from sitetwin.bench.uiserve import LiveServer
+from sitetwin.domain.models import Project
+from sitetwin.solver import SolveOptions
+from sitetwin.twin.orchestrator import TwinOptions
+
+__all__ = [
+    "ARTIFACTS",
+    "OPTIONS",
+    "Watched",
+    "serve",
+    "sign_in",
+    "site",
+    "wait_for",
+]
+
+ARTIFACTS = Path(__file__).resolve().parents[2] / "artifacts" / "ui"
+OPTIONS = TwinOptions(solve=SolveOptions(workers=1, seed=0, time_limit_s=20))
+T = TypeVar("T")
+
+
+def site(site_id: str, speed: float | None) -> SiteConfig:
+    return SiteConfig(id=site_id, fleet=FleetConfig(speed=speed, duration_noise=0.05))
+
+
+def serve(db: Path, sites: list[tuple[SiteConfig, Project]]) -> tuple[LiveServer, dict[Role, str]]:
+    runtime = Runtime(f"sqlite:///{db}", options=OPTIONS, boot=list(sites))
+    tokens = {role: runtime.tokens.create(role, f"test {role.value}").token for role in Role}
+    return LiveServer(runtime), tokens
+
+
+def wait_for(probe: Callable[[], T | None], timeout: float = 30.0, what: str = "") -> T:
+    deadline = time.monotonic() + timeout
+    while True:
+        value = probe()
+        if value is not None:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:g} s waiting for {what or probe}")
+        time.sleep(0.05)
+
+
+@dataclass
+class Watched:
+    """A page whose console errors and uncaught exceptions are kept to be checked."""
+
+    page: Page
+    errors: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.page.on("console", self._console)
+        self.page.on("pageerror", self._page_error)
+
+    def _console(self, message: ConsoleMessage) -> None:
+        if message.type in ("error", "warning") and "[Intervention]" not in message.text:
+            where = message.location
+            at = f" at {where.get('url', '')}:{where.get('lineNumber', '')}" if where else ""
+            self.errors.append(f"console {message.type}: {message.text}{at}")
+
+    def _page_error(self, error: Error) -> None:
+        self.errors.append(f"page error: {error}")
+
+    def assert_clean(self) -> None:
+        assert not self.errors, "\n".join(self.errors)
+
+    def shot(self, name: str, *, full_page: bool = False) -> Path:
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        path = ARTIFACTS / f"{name}.png"
+        self.page.screenshot(path=str(path), full_page=full_page)
+        return path
+
+
+def sign_in(w: Watched, base: str, token: str, site_id: str) -> None:
+    """Through the sign-in page, as a person does; waits for the live dashboard."""
+    page = w.page
+    page.goto(f"{base}/ui/?next=/ui/sites/{site_id}")
+    page.fill("#token", token)
+    page.press("#token", "Enter")
+    page.wait_for_selector("#dashboard", timeout=20_000)
+    page.wait_for_selector('#conn[data-state="live"]', timeout=20_000)
