@@ -64,6 +64,7 @@ log_dest stderr
 log_type error
 log_type warning
 connection_messages false
+set_tcp_nodelay true
 max_queued_messages 10000
 listener $port 127.0.0.1
 EOF

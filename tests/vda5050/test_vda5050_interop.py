@@ -15,7 +15,14 @@ import pytest
 
 from sitetwin.domain import paper_case_study
 from sitetwin.domain.models import Project
-from sitetwin.fleet.vda5050 import VdaSettings, make_adapter
+from sitetwin.fleet.adapter import (
+    RobotReport,
+    RobotStateReport,
+    TaskFinishedReport,
+    TaskOrder,
+    TaskStartedReport,
+)
+from sitetwin.fleet.vda5050 import VdaAdapter, VdaSettings, make_adapter
 from sitetwin.fleet.vda5050.topics import Topic
 from sitetwin.plan.check import check
 from sitetwin.solver import SolveOptions
@@ -28,6 +35,7 @@ from vda5050.bus import (
     Broker,
     Observer,
     Proc,
+    collect,
     new_interface,
     run,
     start_emulator,
@@ -232,3 +240,71 @@ def test_case_study_survives_breakdown_and_a_vehicle_dropping_off(
         if m["connectionState"] == "CONNECTIONBROKEN"
     ]
     assert wills, "R2-2's last will was not published"
+
+
+@pytest.mark.usefixtures("npm_lib")
+def test_pause_resume_and_cancel_on_a_third_party_vehicle(bus: Broker, tmp_path: Path) -> None:
+    """startPause / stopPause / cancelOrder reach the virtual AGV (under the legacy key it
+    reads), and after a cancel it takes the next order from where it stands."""
+    interface = new_interface()
+    types = {"R1": _fleet_types(paper_case_study(), True)["R1"]}
+    fleet = write_fleet(tmp_path / "fleet.yaml", interface, types)
+    observer = Observer(bus, interface)
+    observer.start()
+    speed = 360.0
+    agvs = start_virtual_agvs(bus, interface, "vda5050-lib", ["R1-1"], time_lapse=speed)
+    long = TaskOrder(
+        order_id="T4#1", task="T4", robots=("R1-1",), duration_hours=1.0, material="M-T4"
+    )
+    again = long.model_copy(update={"order_id": "T4#2", "duration_hours": 0.1})
+
+    async def go() -> list[RobotReport]:
+        adapter = VdaAdapter(
+            VdaSettings(broker=bus.settings(), fleet=fleet, speed=speed, epoch=time.time())
+        )
+        got: list[RobotReport] = []
+        try:
+            await adapter.connect()
+            await collect(adapter, lambda r: isinstance(r, RobotStateReport), 10, got)
+            await asyncio.sleep(0.3)  # its factsheet
+            await adapter.dispatch(long)
+            await collect(adapter, lambda r: isinstance(r, TaskStartedReport), 10, got)
+            await adapter.pause("R1-1")
+            await collect(adapter, lambda r: isinstance(r, RobotStateReport) and r.paused, 5, got)
+            await adapter.resume("R1-1")
+            await collect(
+                adapter, lambda r: isinstance(r, RobotStateReport) and not r.paused, 5, got
+            )
+            await adapter.cancel("T4#1")
+            await settle_state(adapter)
+            await adapter.dispatch(again)
+            await collect(adapter, lambda r: isinstance(r, TaskFinishedReport), 15, got)
+            assert adapter.stats.rejected == 0
+            return got
+        finally:
+            await adapter.close()
+
+    async def settle_state(adapter: VdaAdapter) -> None:
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline:
+            s = adapter.vehicle_state("R1-1")
+            if s is not None and not s.busy_with_order():
+                return
+            await asyncio.sleep(0.05)
+        raise AssertionError("the cancelled order is still under way")
+
+    try:
+        got = run(go())
+    finally:
+        agvs.stop()
+        observer.stop()
+    finished = [r for r in got if isinstance(r, TaskFinishedReport)]
+    assert [r.order_id for r in finished] == ["T4#2"]
+    cancelled = [
+        a
+        for m in observer.of(Topic.STATE, "R1-1")
+        for a in m["actionStates"]
+        if a["actionId"].startswith("T4#1:") and a["actionStatus"] == "FAILED"
+    ]
+    assert cancelled, "the virtual AGV did not cancel the order"
+    assert observer.invalid == []

@@ -10,6 +10,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+import socket
 import ssl
 import uuid
 from collections.abc import Callable, Sequence
@@ -49,6 +50,14 @@ def _tls_context(tls: TlsSettings) -> ssl.SSLContext:
         ctx.check_hostname = False
     ctx.sslsocket_class = _ClosingSSLSocket
     return ctx
+
+
+def _no_delay(_client: mqtt.Client, _userdata: object, sock: object) -> None:
+    """Send small packets at once: with Nagle's algorithm a PUBACK followed by a PUBLISH
+    waits for the peer's delayed ACK (tens of milliseconds per message)."""
+    if isinstance(sock, socket.socket):
+        with contextlib.suppress(OSError):
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
 
 
 class BrokerError(SiteTwinError):
@@ -112,6 +121,7 @@ class Link:
         c.on_disconnect = self._paho_disconnect
         c.on_message = self._paho_message
         c.on_connect_fail = self._paho_connect_fail
+        c.on_socket_open = _no_delay
         self._client = c
 
     # -- control (asyncio side) ----------------------------------------------------------------
