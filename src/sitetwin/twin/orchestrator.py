@@ -346,9 +346,10 @@ class Site:
         now = self.now()
         s = self._state
         times: list[float] = [t.at for t in self._timers]
-        overrun = next_overrun(s, now, self.options.tolerance)
+        overrun = next_overrun(s, self.options.tolerance)
         if overrun is not None:
-            times.append(overrun)
+            # Due already (a report came in at that very time): look again right now.
+            times.append(max(overrun, now))
         for release, tid in self._releases():
             if release > now + EPS:
                 t = s.tasks[tid]
@@ -461,7 +462,10 @@ class Site:
             if changes:
                 preview = preview_changes(project, list(changes))
             else:
-                preview = preview_text(text, project, backend=self.options.nl_backend)
+                # In a thread: reading text (and importing the reader) must not stall the loop.
+                preview = await asyncio.to_thread(
+                    preview_text, text, project, backend=self.options.nl_backend
+                )
             iid = uuid.uuid4().hex[:12]
             self._append(
                 InterventionReceived(intervention=iid, text=text, preview=preview), key=key

@@ -60,14 +60,12 @@ def overrun_at(state: TwinState, tid: str, tolerance: Tolerance) -> float | None
     return at
 
 
-def next_overrun(state: TwinState, now: float, tolerance: Tolerance) -> float | None:
-    """The next time after ``now`` at which some running task would overrun."""
+def next_overrun(state: TwinState, tolerance: Tolerance) -> float | None:
+    """The earliest time at which a running task overruns (it may be past: then it is due)."""
     times = [
         at
         for tid, t in state.tasks.items()
-        if t.status is TaskStatus.ONGOING
-        and (at := overrun_at(state, tid, tolerance)) is not None
-        and at > now + EPS
+        if t.status is TaskStatus.ONGOING and (at := overrun_at(state, tid, tolerance)) is not None
     ]
     return min(times, default=None)
 
