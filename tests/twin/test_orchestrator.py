@@ -85,6 +85,11 @@ def test_disruptions_trigger_replans_and_the_run_still_completes(db_url: str) ->
     assert state.tasks["T5"].started_hours >= 1.5  # waited for its material
     assert state.project is not None and state.project.tasks["T8"].duration_hours == 2.0
     assert [i.status for i in state.interventions.values()] == [InterventionStatus.CONFIRMED]
+    (overrun,) = [d for d in state.disruptions if d.disruption.value == "task_overrun"]
+    t10 = state.tasks["T10"]
+    assert overrun.task == "T10" and t10.started_hours is not None
+    # Caught when it ran 10 % over its 2 h, not at some later report.
+    assert overrun.at_hours - t10.started_hours == pytest.approx(2.2, abs=1e-6)
     kinds = {d.disruption.value for d in state.disruptions}
     assert {"robot_breakdown", "robot_repaired", "material_delayed", "task_overrun"} <= kinds
     for p in state.plans[1:]:
