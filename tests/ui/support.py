@@ -3,6 +3,7 @@ errors, waiting, and where screenshots go (``artifacts/ui/``, git-ignored)."""
 
 from __future__ import annotations
 
+import shutil
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -12,7 +13,7 @@ from typing import TypeVar
 from playwright.sync_api import ConsoleMessage, Error, Page
 
 from sitetwin.api.auth import Role
-from sitetwin.api.registry import FleetConfig, SiteConfig
+from sitetwin.api.registry import BimConfig, FleetConfig, SiteConfig
 from sitetwin.api.runtime import Runtime
 from sitetwin.bench.uiserve import LiveServer
 from sitetwin.domain.models import Project
@@ -23,6 +24,7 @@ __all__ = [
     "ARTIFACTS",
     "OPTIONS",
     "Watched",
+    "bim_site",
     "serve",
     "sign_in",
     "site",
@@ -34,8 +36,26 @@ OPTIONS = TwinOptions(solve=SolveOptions(workers=1, seed=0, time_limit_s=20))
 T = TypeVar("T")
 
 
-def site(site_id: str, speed: float | None) -> SiteConfig:
-    return SiteConfig(id=site_id, fleet=FleetConfig(speed=speed, duration_noise=0.05))
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def site(site_id: str, speed: float | None, bim: BimConfig | None = None) -> SiteConfig:
+    return SiteConfig(id=site_id, fleet=FleetConfig(speed=speed, duration_noise=0.05), bim=bim)
+
+
+def bim_site(site_id: str, speed: float | None, folder: Path) -> tuple[SiteConfig, Project]:
+    """The demo building (examples/demo-building.ifc) as a site: its project from the
+    mapping, the model copied to ``folder`` (the twin writes as-built state into it)."""
+    from sitetwin.bim.importer import import_model
+    from sitetwin.bim.links import dump_links
+
+    model = folder / "demo-building.ifc"
+    shutil.copyfile(EXAMPLES / "demo-building.ifc", model)
+    imported = import_model(model, EXAMPLES / "demo-mapping.yaml")
+    links = folder / "demo.bim.json"
+    links.write_bytes(dump_links(imported.link))
+    bim = BimConfig(model=str(model), links=str(links))
+    return site(site_id, speed, bim), imported.project
 
 
 def serve(db: Path, sites: list[tuple[SiteConfig, Project]]) -> tuple[LiveServer, dict[Role, str]]:

@@ -15,9 +15,9 @@ from playwright.sync_api import Locator
 from sitetwin.api.auth import Role
 from sitetwin.bench.uiserve import LiveServer, two_sprayer_case_study
 from sitetwin.domain import paper_case_study
-from ui.support import Watched, serve, sign_in, site, wait_for
+from ui.support import Watched, bim_site, serve, sign_in, site, wait_for
 
-FAST, CALM = "fast", "calm"
+FAST, CALM, BIM = "fast", "calm", "bim"
 FAST_SPEED = 720.0
 """Site hours per real hour: the case study's 5.25 h take about 26 s."""
 CALM_SPEED = 60.0
@@ -65,6 +65,17 @@ def served(
             (site(CALM, CALM_SPEED), two_sprayer_case_study()),
         ],
     )
+    with server:
+        yield server, tokens
+
+
+@pytest.fixture(scope="module")
+def bim_served(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> Iterator[tuple[LiveServer, dict[Role, str]]]:
+    pytest.importorskip("ifcopenshell")
+    folder = tmp_path_factory.mktemp("ui-bim")
+    server, tokens = serve(folder / "ui.db", [bim_site(BIM, CALM_SPEED * 4, folder)])
     with server:
         yield server, tokens
 
@@ -319,3 +330,25 @@ def test_the_events_log_filters_by_kind_and_text(
     page.fill("#events-q", "T14 started")
     wait_for(lambda: page.evaluate(f"{rows}.length === 1 || null"), 20, "one matching event")
     assert "Construction Site Inspection (T14) started" in page.inner_text("#events-body")
+
+
+@pytest.mark.parametrize(("width", "height"), SIZES)
+def test_the_site_view_draws_the_bim_model_when_the_site_has_one(
+    bim_served: tuple[LiveServer, dict[Role, str]], open_page: OpenPage, width: int, height: int
+) -> None:
+    server, tokens = bim_served
+    w = open_page(width, height)
+    page = w.page
+    sign_in(w, server.url, tokens[Role.VIEWER], BIM)
+    page.click("#tab-site")
+    page.wait_for_selector("svg.site-svg")
+    assert "from the BIM model" in page.inner_text("#site-body")
+    assert page.locator("g.element[data-element]").count() == 5
+    assert page.locator("#site-body tr", has_text="Wall A").count() == 1
+    wait_for(
+        lambda: True if page.locator("g.element.el-in_progress").count() else None,
+        30,
+        "an element in progress",
+    )
+    assert page.evaluate("document.documentElement.scrollWidth - window.innerWidth") <= 0
+    w.shot(f"{width}x{height}-site-bim")

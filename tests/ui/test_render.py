@@ -451,9 +451,16 @@ def test_bim_footprints_are_drawn_in_plan_view() -> None:
     )
     [drawn] = bim_elements([element])
     assert drawn.polygon == ((0, 0), (6, 0), (6, 0.2), (0, 0.2))
-    html = render_site_panel([drawn], [], [], source="bim")
+    away = robot("R1-1", "working", "T6", x=40.0, y=20.0)
+    near = robot("R1-2", "idle", x=3.0, y=0.1)
+    html = render_site_panel([drawn], [away, near], [], source="bim")
     assert "Wall A (IfcWall): in progress · tasks T6, T13" in html
     assert "from the BIM model" in html
+    assert "elsewhere on site:" in html
+    assert "R1-1 (Cargo robot): working on T6 at (40, 20) m, outside this plan" in html
+    assert "R1-2 (Cargo robot): idle at (3, 0.1) m;" not in html
+    assert "R1-2 (Cargo robot): idle at (3, 0.1) m<" in html
+    assert 'class="robot-link"' in html, "the robot away still points to its element"
 
 
 # -- events, disruptions, summary, pages -----------------------------------------------------------

@@ -4,7 +4,8 @@ Elements are the BIM model's footprints when the site has a model, otherwise a s
 (one box per construction task, where the simulated fleet works on it, or on a grid). Each
 element is unbuilt (faint, dashed), in progress (hatched) or as-built (solid), and says so
 in its title and in the table under the plan. Robots are drawn where they last reported;
-a robot at work points to the element it works on.
+a robot at work points to the element it works on (robots outside a building's plan are
+drawn in a row above it).
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ Point = tuple[float, float]
 WIDTH = 1000.0
 MAX_HEIGHT = 620.0
 PAD = 40.0
+BAND_ROW = 30.0
+"""Height of a row of robots outside a building's plan."""
+BAND_STEP = 92.0
 _DROPPED = re.compile(r"\(\s*(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)\s*\)")
 
 
@@ -123,7 +127,8 @@ def _dropped_at(location: str | None) -> Point | None:
 class _Frame:
     """Site metres -> SVG units (y up on site, down on screen), keeping proportions."""
 
-    def __init__(self, points: Sequence[Point]) -> None:
+    def __init__(self, points: Sequence[Point], top: float = 0.0) -> None:
+        self.top = top
         xs = [p[0] for p in points] or [0.0]
         ys = [p[1] for p in points] or [0.0]
         self.x0, self.x1 = min(xs), max(xs)
@@ -131,10 +136,19 @@ class _Frame:
         w = max(self.x1 - self.x0, 1.0)
         h = max(self.y1 - self.y0, 1.0)
         self.k = min((WIDTH - 2 * PAD) / w, (MAX_HEIGHT - 2 * PAD) / h)
-        self.height = round(h * self.k + 2 * PAD + 30, 1)
+        self.height = round(h * self.k + 2 * PAD + 30 + top, 1)
 
     def p(self, x: float, y: float) -> Point:
-        return round(PAD + (x - self.x0) * self.k, 1), round(PAD + (self.y1 - y) * self.k, 1)
+        return (
+            round(PAD + (x - self.x0) * self.k, 1),
+            round(self.top + PAD + (self.y1 - y) * self.k, 1),
+        )
+
+    def inside(self, x: float, y: float) -> bool:
+        margin = PAD / self.k
+        return (
+            self.x0 - margin <= x <= self.x1 + margin and self.y0 - margin <= y <= self.y1 + margin
+        )
 
 
 def _centre(poly: Sequence[Point]) -> Point:
@@ -147,7 +161,8 @@ def _element(f: _Frame, e: PlanElement) -> Markup:
     tasks = f" · tasks {', '.join(e.tasks)}" if e.tasks else ""
     cx, cy = f.p(*_centre(e.polygon))
     xs = [p[0] for p in pts]
-    wide = max(xs) - min(xs)
+    ys = [p[1] for p in pts]
+    wide = max(xs) - min(xs) if max(ys) - min(ys) >= 12 else 0.0
     label = e.label if len(e.label) * 6.5 <= wide else e.key
     return el(
         "g",
@@ -169,16 +184,24 @@ _SHAPES = {
 }
 
 
-def _robot(f: _Frame, r: RobotPublic, target: Point | None, carried: list[str]) -> Markup:
+def _robot(
+    f: _Frame, r: RobotPublic, target: Point | None, carried: list[str], band: Point | None
+) -> Markup:
+    """A robot at its position, or at ``band`` (the "elsewhere on site" row) when it is
+    outside the plan."""
     assert r.x is not None and r.y is not None
-    x, y = f.p(r.x, r.y)
+    off_plan = band is not None
+    x, y = band if band is not None else f.p(r.x, r.y)
     shape = _SHAPES.get(r.status, "circle")
-    if shape == "triangle":
+    if off_plan:
+        shape += " off-plan"
+    if shape.startswith("triangle"):
         mark = el("polygon", points=f"{x},{y - 9} {x + 9},{y + 7} {x - 9},{y + 7}")
     else:
         mark = el("circle", cx=x, cy=y, r="8")
     word = ROBOT_STATUSES.get(r.status, ("", r.status))[1]
     doing = f" on {r.task}" if r.task else ""
+    where = f" at ({r.x:g}, {r.y:g}) m" + (", outside this plan" if off_plan else "")
     link = None
     if target is not None and r.status == "working":
         tx, ty = target
@@ -199,7 +222,7 @@ def _robot(f: _Frame, r: RobotPublic, target: Point | None, carried: list[str]) 
         "g",
         el(
             "title",
-            f"{r.id} ({r.type_name or r.type}): {word}{doing}"
+            f"{r.id} ({r.type_name or r.type}): {word}{doing}{where}"
             + (f"; carrying {', '.join(carried)}" if carried else ""),
         ),
         link,
@@ -219,15 +242,29 @@ def render_site_plan(
     *,
     source: str,
 ) -> Markup:
-    """The SVG plan: elements, materials lying on site, robots (with what they carry)."""
+    """The SVG plan: elements, materials lying on site, robots (with what they carry).
+
+    A BIM plan is framed on the building, so its elements stay readable; robots that
+    report a position outside it are drawn in a row "elsewhere on site" above the plan (their
+    titles give the position), still linked to the element they work on."""
     located = [r for r in robots if r.x is not None and r.y is not None]
     dropped = {
         m.id: p for m in materials if m.status == "delivered" and (p := _dropped_at(m.location))
     }
     points: list[Point] = [p for e in elements for p in e.polygon]
-    points += [(r.x, r.y) for r in located if r.x is not None and r.y is not None]
-    points += list(dropped.values())
+    if source != "bim" or not points:
+        points += [(r.x, r.y) for r in located if r.x is not None and r.y is not None]
+        points += list(dropped.values())
     f = _Frame(points)
+    away = [r for r in located if r.x is not None and r.y is not None and not f.inside(r.x, r.y)]
+    per_row = max(int((WIDTH - PAD - 160) // BAND_STEP), 1)
+    rows = -(-len(away) // per_row)
+    if away:
+        f = _Frame(points, top=rows * BAND_ROW + 14)
+    band = {
+        r.id: (PAD + 160 + (i % per_row) * BAND_STEP, (i // per_row) * BAND_ROW + 26)
+        for i, r in enumerate(away)
+    }
     centre = {t: f.p(*_centre(e.polygon)) for e in elements for t in e.tasks}
     carried: dict[str, list[str]] = {}
     for m in materials:
@@ -236,7 +273,7 @@ def render_site_plan(
                 carried.setdefault(rid, []).append(m.name or m.id)
     lots = []
     for m in materials:
-        if m.id in dropped:
+        if m.id in dropped and f.inside(*dropped[m.id]):
             x, y = f.p(*dropped[m.id])
             lots.append(
                 el(
@@ -274,12 +311,19 @@ def render_site_plan(
                 patternUnits="userSpaceOnUse",
             ),
         ),
+        el("text", "elsewhere on site:", x=PAD, y=30, class_="store") if away else None,
         el("g", [_element(f, e) for e in elements], class_="elements"),
         el("g", lots, class_="lots"),
         el(
             "g",
             [
-                _robot(f, r, centre.get(r.task) if r.task else None, carried.get(r.id, []))
+                _robot(
+                    f,
+                    r,
+                    centre.get(r.task) if r.task else None,
+                    carried.get(r.id, []),
+                    band.get(r.id),
+                )
                 for r in located
             ],
             class_="robots",
