@@ -113,7 +113,13 @@ def _audit(events: list[Any]) -> list[str]:
 
 
 def _run_site(
-    broker: Broker, tmp: Path, *, third_party: bool, scenario: str | None, timeout_s: float
+    broker: Broker,
+    tmp: Path,
+    *,
+    third_party: bool,
+    scenario: str | None,
+    timeout_s: float,
+    restart_broker_at_s: float | None = None,
 ) -> tuple[RunSummary, Observer, list[str], dict[str, int]]:
     project = paper_case_study()
     interface = new_interface()
@@ -145,7 +151,7 @@ def _run_site(
             fleet=fleet,
             speed=SPEED,
             epoch=epoch,
-            offline_grace_s=0.5,
+            offline_grace_s=2.5,
             silence_timeout_s=5.0,
         )
 
@@ -158,8 +164,14 @@ def _run_site(
                 try:
                     await adapter.connect()
                     site = await service.open_site("site", adapter, project)
+                    restart = None
+                    if restart_broker_at_s is not None:
+                        restart = asyncio.create_task(_restart(broker, restart_broker_at_s))
                     summary = await asyncio.wait_for(site.run(stop_when_stalled=False), timeout_s)
+                    if restart is not None:
+                        await restart
                     stats = {
+                        "reconnects": adapter.stats.reconnects,
                         "received": adapter.stats.received,
                         "rejected": adapter.stats.rejected,
                         "orders": adapter.stats.orders_sent,
@@ -175,6 +187,13 @@ def _run_site(
         for p in procs:
             p.stop()
         observer.stop()
+
+
+async def _restart(broker: Broker, after_s: float) -> None:
+    await asyncio.sleep(after_s)
+    await asyncio.to_thread(broker.stop)
+    await asyncio.sleep(0.3)
+    await asyncio.to_thread(broker.start)
 
 
 def _action_types(observer: Observer, serials: set[str]) -> set[str]:
@@ -215,24 +234,33 @@ DISRUPTIONS = """
 disruptions:
   - {at: 0.6, kind: robot_breakdown, robot: R2-1}
   - {at: 1.6, kind: robot_repair, robot: R2-1}
-  - {at: 2.2, kind: robot_silent, robot: R2-2, mode: drop, for_hours: 0.6}
+  - {at: 2.2, kind: robot_silent, robot: R2-2, mode: drop, for_hours: 1.5}
   - {at: 0.3, kind: task_slow, task: T10, factor: 1.5}
 """
 
 
-def test_case_study_survives_breakdown_and_a_vehicle_dropping_off(
+def test_case_study_survives_breakdown_a_vehicle_dropping_off_and_a_broker_restart(
     bus: Broker, tmp_path: Path
 ) -> None:
-    summary, observer, problems, _ = _run_site(
-        bus, tmp_path, third_party=False, scenario=DISRUPTIONS, timeout_s=90
+    """Also the broker restarts mid-run (about 1.3 site hours in): every vehicle's will is
+    published and they all reconnect within the grace, so no running task is lost for it."""
+    summary, observer, problems, stats = _run_site(
+        bus,
+        tmp_path,
+        third_party=False,
+        scenario=DISRUPTIONS,
+        timeout_s=90,
+        restart_broker_at_s=4.0,
     )
     shown = {"complete", "actual_makespan_hours", "plan_versions", "replan_reasons", "wall_s"}
     print(f"\ndisrupted: {summary.model_dump_json(include=shown)}")
     assert summary.complete
     assert problems == []
     assert summary.plan_versions >= 3
-    reasons = " ".join(summary.replan_reasons)
-    assert "R2-1" in reasons and "R2-2" in reasons
+    down = [r for r in summary.replan_reasons if "down" in r or "is offline" in r]
+    assert any("R2-1" in r for r in down) and any("R2-2" in r for r in down)
+    assert all("R2-1" in r or "R2-2" in r for r in down), "the broker restart took robots down"
+    assert stats["reconnects"] == 1
     assert observer.invalid == []
     wills = [
         m

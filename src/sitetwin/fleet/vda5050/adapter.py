@@ -373,7 +373,9 @@ class VdaAdapter:
     def _publish(self, v: _Vehicle, topic: Topic, body: dict[str, Any]) -> None:
         message = self._headers.wrap(v.id, topic, v.version, body)
         check_message(topic, message)  # we never send what the schema refuses
-        assert self._link is not None
+        if self._link is None:
+            log.warning("vda5050: closed; not sending %s to %s", topic, v.robot)
+            return
         name = topic_name(self.fleet.interface_name, v.version, v.id, topic)
         self._link.publish(name, encode(message))
 
@@ -485,6 +487,11 @@ class VdaAdapter:
             for v in self._vehicles.values():
                 v.last_heard = max(v.last_heard, now)  # we were deaf, not they silent
             self._resend(due_only=False)
+            # what the twin took but did not acknowledge comes again (its key makes it one)
+            self._queue.extendleft(reversed(list(self._inflight.values())))
+            self._inflight.clear()
+            if self._queue:
+                self._arrived.set()
 
     def _on_connection(self, v: _Vehicle, message: dict[str, Any]) -> None:
         state = message["connectionState"]
