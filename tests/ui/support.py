@@ -3,11 +3,15 @@ errors, waiting, and where screenshots go (``artifacts/ui/``, git-ignored)."""
 
 from __future__ import annotations
 
+import json
 import shutil
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
+from types import TracebackType
 from typing import TypeVar
 
 from playwright.sync_api import ConsoleMessage, Error, Page
@@ -23,6 +27,7 @@ from sitetwin.twin.orchestrator import TwinOptions
 __all__ = [
     "ARTIFACTS",
     "OPTIONS",
+    "FakeTranscriber",
     "Watched",
     "bim_site",
     "serve",
@@ -113,3 +118,50 @@ def sign_in(w: Watched, base: str, token: str, site_id: str) -> None:
     page.press("#token", "Enter")
     page.wait_for_selector("#dashboard", timeout=20_000)
     page.wait_for_selector('#conn[data-state="live"]', timeout=20_000)
+
+
+@dataclass(frozen=True)
+class Upload:
+    path: str
+    authorization: str | None
+    body: bytes
+
+
+class FakeTranscriber:
+    """An OpenAI-compatible ``POST /v1/audio/transcriptions`` on a free port that keeps
+    every upload and answers ``{"text": TEXT}``."""
+
+    def __init__(self, text: str) -> None:
+        self.uploads: list[Upload] = []
+        uploads, answer = self.uploads, json.dumps({"text": text}).encode()
+
+        class Handler(BaseHTTPRequestHandler):
+            def do_POST(self) -> None:
+                body = self.rfile.read(int(self.headers["Content-Length"]))
+                uploads.append(Upload(self.path, self.headers.get("Authorization"), body))
+                self.send_response(200)
+                self.send_header("Content-Type", "application/json")
+                self.send_header("Content-Length", str(len(answer)))
+                self.end_headers()
+                self.wfile.write(answer)
+
+            def log_message(self, format: str, *args: object) -> None:
+                pass
+
+        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.url = f"http://127.0.0.1:{self.server.server_port}/v1"
+        self.thread = threading.Thread(target=self.server.serve_forever)
+
+    def __enter__(self) -> FakeTranscriber:
+        self.thread.start()
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.server.shutdown()
+        self.server.server_close()
+        self.thread.join()

@@ -10,12 +10,12 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from playwright.sync_api import Locator
+from playwright.sync_api import Locator, Playwright
 
 from sitetwin.api.auth import Role
-from sitetwin.bench.uiserve import LiveServer, two_sprayer_case_study
+from sitetwin.bench.uiserve import LiveServer, chromium, two_sprayer_case_study
 from sitetwin.domain import paper_case_study
-from ui.support import Watched, bim_site, serve, sign_in, site, wait_for
+from ui.support import FakeTranscriber, Watched, bim_site, serve, sign_in, site, wait_for
 
 FAST, CALM, BIM = "fast", "calm", "bim"
 FAST_SPEED = 720.0
@@ -293,6 +293,12 @@ def test_pointing_at_a_gantt_bar_shows_its_dependencies(
     assert page.locator("g.bar.crit").count() >= 1
     assert page.locator("#gantt-now line").count() == 1
     w.shot("gantt-dependencies-on-hover")
+    before = float(page.get_attribute("#gantt-now line", "x1") or 0)
+    wait_for(
+        lambda: float(page.get_attribute("#gantt-now line", "x1") or 0) > before or None,
+        10,
+        "the now line to move",
+    )
 
 
 def test_a_wrong_token_is_refused_on_the_sign_in_page(
@@ -352,3 +358,39 @@ def test_the_site_view_draws_the_bim_model_when_the_site_has_one(
     )
     assert page.evaluate("document.documentElement.scrollWidth - window.innerWidth") <= 0
     w.shot(f"{width}x{height}-site-bim")
+
+
+FAKE_MICROPHONE = ("--use-fake-device-for-media-stream", "--use-fake-ui-for-media-stream")
+
+
+def test_speaking_sends_the_recording_to_the_transcription_endpoint(
+    served: tuple[LiveServer, dict[Role, str]],
+    playwright: Playwright,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    server, tokens = served
+    said = "one of the spray robots is down"
+    with (
+        FakeTranscriber(said) as fake,
+        chromium(playwright, extra_args=FAKE_MICROPHONE, permissions=["microphone"]) as ctx,
+    ):
+        monkeypatch.setenv("SITETWIN_TRANSCRIBE_URL", fake.url)
+        w = Watched(ctx.new_page())
+        page = w.page
+        sign_in(w, server.url, tokens[Role.OPERATOR], CALM)
+        speak = page.locator("#speak")
+        assert speak.get_attribute("data-speech") == "server" and speak.is_visible()
+        speak.click()
+        wait_for(lambda: speak.get_attribute("aria-pressed") == "true" or None, 10, "recording")
+        assert "Stop" in speak.inner_text()
+        page.wait_for_timeout(1200)
+        speak.click()
+        wait_for(lambda: page.input_value("#command-text") == said or None, 20, "the transcript")
+        [upload] = fake.uploads
+        assert b"Content-Type: audio/webm" in upload.body and len(upload.body) > 1000
+        page.click("#command-preview")
+        page.wait_for_selector("#command-preview-card", timeout=20_000)
+        page.click("#command-cancel")
+        page.wait_for_selector("#command-dropped", timeout=20_000)
+        page.close()
+        w.assert_clean()

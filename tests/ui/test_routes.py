@@ -3,10 +3,7 @@ page carries, the command and disruption posts, the transcription proxy."""
 
 from __future__ import annotations
 
-import json
-import threading
 from collections.abc import Iterator
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import httpx
@@ -16,7 +13,7 @@ from sitetwin.api.auth import Role
 from sitetwin.bench.uiserve import LiveServer, two_sprayer_case_study
 from sitetwin.domain import paper_case_study
 from sitetwin.ui.static_files import static_url
-from ui.support import serve, site
+from ui.support import FakeTranscriber, serve, site
 
 SITE, OTHER = "r", "other"
 FORM = {"Content-Type": "application/x-www-form-urlencoded"}
@@ -187,30 +184,6 @@ def test_disruption_reports_name_what_is_wrong(served: Served, http: httpx.Clien
     assert http.post(url, content="{}", headers=as_json).status_code == 422
 
 
-class _FakeTranscriber(BaseHTTPRequestHandler):
-    """An OpenAI-compatible ``/v1/audio/transcriptions`` that checks the upload."""
-
-    def do_POST(self) -> None:
-        body = self.rfile.read(int(self.headers["Content-Length"]))
-        ok = (
-            self.path == "/v1/audio/transcriptions"
-            and self.headers.get("Authorization") == "Bearer sk-test"
-            and b'name="model"\r\n\r\nwhisper-1' in body
-            and b'filename="speech.webm"' in body
-            and b"RIFF-ish audio" in body
-        )
-        text = "one of the spray robots is down" if ok else "bad upload"
-        data = json.dumps({"text": text}).encode()
-        self.send_response(200)
-        self.send_header("Content-Type", "application/json")
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        self.wfile.write(data)
-
-    def log_message(self, format: str, *args: object) -> None:
-        pass
-
-
 def test_spoken_updates_go_through_the_configured_transcription_endpoint(
     served: Served,
     http: httpx.Client,
@@ -223,23 +196,22 @@ def test_spoken_updates_go_through_the_configured_transcription_endpoint(
     assert http.post(url, content=b"x", headers=audio).status_code == 404
     dash = http.get(f"/ui/sites/{SITE}/dashboard", headers=h).text
     assert 'data-speech="browser"' in dash
-    fake = ThreadingHTTPServer(("127.0.0.1", 0), _FakeTranscriber)
-    thread = threading.Thread(target=fake.serve_forever)
-    thread.start()
-    try:
-        monkeypatch.setenv("SITETWIN_TRANSCRIBE_URL", f"http://127.0.0.1:{fake.server_port}/v1/")
+    with FakeTranscriber("one of the spray robots is down") as fake:
+        monkeypatch.setenv("SITETWIN_TRANSCRIBE_URL", fake.url + "/")
         monkeypatch.setenv("SITETWIN_TRANSCRIBE_API_KEY", "sk-test")
         r = http.post(url, content=b"RIFF-ish audio", headers=audio)
         assert r.status_code == 200 and r.json() == {"text": "one of the spray robots is down"}
+        [upload] = fake.uploads
+        assert upload.path == "/v1/audio/transcriptions"
+        assert upload.authorization == "Bearer sk-test"
+        assert b'name="model"\r\n\r\nwhisper-1' in upload.body
+        assert b'filename="speech.webm"\r\nContent-Type: audio/webm' in upload.body
+        assert b"RIFF-ish audio" in upload.body
         assert 'data-speech="server"' in http.get(f"/ui/sites/{SITE}/dashboard", headers=h).text
         wrong = http.post(url, content=b"x", headers={**h, "Content-Type": "text/plain"})
         assert wrong.status_code == 415
         viewer = {**auth(served, "viewer"), "Content-Type": "audio/webm"}
         assert http.post(url, content=b"x", headers=viewer).status_code == 403
-    finally:
-        fake.shutdown()
-        fake.server_close()
-        thread.join()
-    monkeypatch.setenv("SITETWIN_TRANSCRIBE_URL", f"http://127.0.0.1:{fake.server_port}/v1")
+    monkeypatch.setenv("SITETWIN_TRANSCRIBE_URL", fake.url)
     down = http.post(url, content=b"RIFF-ish audio", headers=audio)
     assert down.status_code == 502 and "unreachable" in down.json()["error"]

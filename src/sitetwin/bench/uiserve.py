@@ -127,9 +127,13 @@ class LiveServer:
 
 @contextmanager
 def chromium(
-    playwright: Playwright, executable: str | None = None, **context: object
+    playwright: Playwright,
+    executable: str | None = None,
+    extra_args: tuple[str, ...] = (),
+    **context: object,
 ) -> Iterator[BrowserContext]:
-    """Headless system Chromium with a fresh profile (removed afterwards)."""
+    """Headless system Chromium with a fresh profile (removed afterwards); ``extra_args``
+    add to ``CHROMIUM_ARGS`` (a fake microphone, for instance)."""
     path = executable or find_chromium()
     if path is None:
         raise FileNotFoundError("no Chromium: apt-get install chromium (or set SITETWIN_CHROMIUM)")
@@ -139,7 +143,7 @@ def chromium(
             profile,
             executable_path=path,
             headless=True,
-            args=list(CHROMIUM_ARGS),
+            args=[*CHROMIUM_ARGS, *extra_args],
             **context,  # type: ignore[arg-type]
         )
         try:
