@@ -189,6 +189,9 @@ def test_a_viewer_sees_no_command_box_and_no_operator_control(
         "Events",
     ]
     w.shot("viewer-dashboard")
+    page.goto(f"{server.url}/ui/")
+    link = page.wait_for_selector(f"#site-list a[href='/ui/sites/{CALM}']")
+    assert link is not None and "Signed in as viewer" in page.inner_text("#signin-message")
 
 
 def test_the_disruptions_panel_marks_a_robot_down_and_repaired(

@@ -52,7 +52,8 @@ LIVE: dict[str, str] = {
     "disruptions-list": "disruption_reported",
 }
 """Which events make each panel stale (``*``: all)."""
-EVENTS_SEARCHED = 5000
+EVENTS_SEARCHED = 2000
+"""The events log searches the latest this many events (a refresh reads them all)."""
 Text = Annotated[str, Query(max_length=200)]
 
 

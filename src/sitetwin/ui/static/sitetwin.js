@@ -139,21 +139,36 @@
     if (link) link.focus();
   }
 
+  function checkToken(token) {
+    return fetch("/ui/signin", {
+      method: "POST",
+      headers: { "Content-Type": "application/json" },
+      body: JSON.stringify({ token: token }),
+    }).then(function (res) { return res.json(); });
+  }
+
   function initSignIn() {
     var form = $("#signin-form");
     var msg = $("#signin-message");
     var params = new URLSearchParams(location.search);
+    var next = safeNext(params.get("next"));
     if (params.get("why")) msg.textContent = params.get("why");
+    else if (store.get()) {
+      // Signed in already (this tab, or remembered on this device): offer the sites.
+      checkToken(store.get()).then(function (body) {
+        if (!body.ok) {
+          store.clear();
+          return;
+        }
+        msg.textContent = body.message + ".";
+        listSites(body.sites);
+      }).catch(function () { /* the form still works */ });
+    }
     form.addEventListener("submit", function (ev) {
       ev.preventDefault();
       var token = form.elements.token.value.trim();
       msg.textContent = "Checking…";
-      fetch("/ui/signin", {
-        method: "POST",
-        headers: { "Content-Type": "application/json" },
-        body: JSON.stringify({ token: token }),
-      })
-        .then(function (res) { return res.json(); })
+      checkToken(token)
         .then(function (body) {
           msg.textContent = body.message;
           if (!body.ok) {
@@ -161,7 +176,6 @@
             return;
           }
           store.set(token, form.elements.remember.checked);
-          var next = safeNext(params.get("next"));
           if (next) location.assign(next);
           else if (body.sites.length === 1) location.assign(body.sites[0].url);
           else listSites(body.sites);
