@@ -165,7 +165,5 @@ def test_describe_reads_like_a_diff(site: Project) -> None:
         describe(ShiftStart(task="T8", hours=1), site)
         == "Install Window Frame (T8): earliest start +1 h"
     )
-    assert (
-        describe(RobotCount(robot_type="R6", delta=-1), site) == "R6 Sprayer robot robots: 1 -> 0"
-    )
+    assert describe(RobotCount(robot_type="R6", delta=-1), site) == "R6 Sprayer robots: 1 -> 0"
     assert describe(SetDuration(task="T6", hours=2), site) == "Drill Wall (T6): duration 0.5 -> 2 h"

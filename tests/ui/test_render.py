@@ -349,11 +349,11 @@ def test_the_preview_lists_the_changes_and_confirms_only_what_can_apply() -> Non
         Preview(
             backend="rules",
             changes=(RobotCount(robot_type="R6", delta=-1),),
-            descriptions=("R6 Sprayer robot robots: 2 -> 1",),
+            descriptions=("R6 Sprayer robots: 2 -> 1",),
         )
     )
     html = render_preview(ok, "/ui/sites/s")
-    assert "R6 Sprayer robot robots: 2 -&gt; 1" in html and "(read by rules)" in html
+    assert "R6 Sprayer robots: 2 -&gt; 1" in html and "(read by rules)" in html
     assert 'hx-post="/ui/sites/s/interventions/abc123/confirm"' in html
     assert 'id="command-confirm"' in html
     assert not re.search(r'id="command-confirm"[^>]* disabled', html)
@@ -369,7 +369,7 @@ def test_the_preview_lists_the_changes_and_confirms_only_what_can_apply() -> Non
 
 
 def test_a_confirmed_update_shows_the_new_plan_and_what_moved() -> None:
-    i = intervention(Preview(descriptions=("R6 Sprayer robot robots: 2 -> 1",)), "confirmed")
+    i = intervention(Preview(descriptions=("R6 Sprayer robots: 2 -> 1",)), "confirmed")
     plan = PlanVersionPublic(
         version=3,
         reason="text change",

@@ -154,9 +154,9 @@ def describe(change: Change, project: Project | None = None) -> str:
             return f"{t(tid)}: " + ("no deadline" if hours is None else f"finish by {hours:g} h")
         case RobotCount(robot_type=rt, delta=delta):
             if project and rt in project.robot_types:
-                name = project.robot_types[rt].name
-                label = f"{rt} {name}".strip()
-                return f"{label} robots: {project.count(rt)} -> {project.count(rt) + delta}"
+                name = project.robot_types[rt].name or "robot"
+                plural = f"{name}s" if name.lower().endswith("robot") else f"{name} robots"
+                return f"{rt} {plural}: {project.count(rt)} -> {project.count(rt) + delta}"
             return f"{rt} robots: {delta:+d}"
         case AddConflict(tasks=(a, b)):
             return f"{t(a)} and {t(b)} may not run at the same time"
