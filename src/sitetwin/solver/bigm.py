@@ -288,7 +288,7 @@ class _Solve:
         self.objective = IntegerObjective(self.opt)
 
     def _solve(self, bm: BigMModel) -> tuple[cp_model.CpSolver, cp_model.CpSolverStatus]:
-        s = new_solver(self.opt, self.clock.left())
+        s = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
         status = s.solve(bm.model)
         if status == cp_model.MODEL_INVALID:
             raise SolverError(f"internal: invalid big-M model: {bm.model.validate()}")

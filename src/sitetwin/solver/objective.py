@@ -114,8 +114,12 @@ class Clock:
         return time.monotonic() - self.started
 
 
-def new_solver(options: SolveOptions, time_limit: float) -> cp_model.CpSolver:
-    """A CP-SAT solver with the options' limits, workers and seed."""
+PROOF_SEARCH_MAX_TASKS = 40
+"""Up to this size two complete searches beat CP-SAT's search + LNS default on 2 workers."""
+
+
+def new_solver(options: SolveOptions, time_limit: float, *, tasks: int = 0) -> cp_model.CpSolver:
+    """A CP-SAT solver with the options' limits, workers and seed, tuned to the size."""
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = time_limit
     s.parameters.num_workers = options.workers
@@ -124,10 +128,11 @@ def new_solver(options: SolveOptions, time_limit: float) -> cp_model.CpSolver:
     # CP-SAT's own SIGINT handler leaves SIGINT at SIG_DFL after a solve: a server (or any
     # caller) that solved once would then die on Ctrl-C without shutting down.
     s.parameters.catch_sigint_signal = False
-    if options.workers == 2:
+    if options.workers == 2 and tasks <= PROOF_SEARCH_MAX_TASKS:
         # Measured on the paper families: the optimum is usually found at once (hint, first
         # solution); what takes time is the proof. Two complete tree searches prove 5-10x
-        # faster than CP-SAT's 2-worker default of one search plus LNS.
+        # faster than CP-SAT's 2-worker default of one search plus LNS. On large instances
+        # (FJSP mk08: 587 vs 523 at 30 s) the plan found matters more: keep LNS there.
         s.parameters.subsolvers.extend(["default_lp", "pseudo_costs"])
         s.parameters.num_full_subsolvers = 2
     return s

@@ -95,7 +95,7 @@ class _Solve:
         first = PooledModel(self.inst)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
-        s1 = new_solver(self.opt, self.clock.left())
+        s1 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
         st1 = s1.solve(first.model)
         if st1 == cp_model.INFEASIBLE:
             return self._infeasible(first)
@@ -115,7 +115,7 @@ class _Solve:
         second.model.add(second.makespan >= makespan_bound)
         second.model.minimize(self._objective(second))
         self._hint_from(second, first, s1)
-        s2 = new_solver(self.opt, self.clock.left())
+        s2 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
         st2 = s2.solve(second.model)
         if st2 not in STATUS or st2 == cp_model.INFEASIBLE:
             # Keep phase 1's plan: feasible, only not polished.
