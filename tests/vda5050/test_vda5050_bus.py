@@ -491,7 +491,8 @@ def test_duplicates_invalid_and_unauthorised_messages_are_dropped(
                 fake.send(Topic.STATE, {**fake.state(), "version": "3.0.0"})
                 fake.send(Topic.STATE, {**fake.state(), "timestamp": "yesterday"})
                 fake.send(Topic.STATE, fake.state(), vehicle=VehicleId("sitetwin", "R8-1"))
-                await settle(lambda: adapter.stats.rejected == 7)
+                fake.send(Topic.STATE, b" " * (1 << 20) + b"{}")
+                await settle(lambda: adapter.stats.rejected == 8)
                 received = adapter.stats.received
                 intruder.send(
                     Topic.STATE, fake.state(batteryState={"batteryCharge": 5.0, "charging": False})
@@ -513,7 +514,7 @@ def test_duplicates_invalid_and_unauthorised_messages_are_dropped(
 
         got, adapter = run(scenario())
         assert adapter.stats.duplicates == 1
-        assert adapter.stats.rejected == 7, list(adapter.stats.reasons)
+        assert adapter.stats.rejected == 8, list(adapter.stats.reasons)
         reasons = " | ".join(adapter.stats.reasons)
         for words in (
             "not JSON",
@@ -523,6 +524,7 @@ def test_duplicates_invalid_and_unauthorised_messages_are_dropped(
             "3.0.0",
             "yesterday",
             "unknown vehicle",
+            "more than 1048576",
         ):
             assert words in reasons
         assert all(x.battery != 0.05 for x in got if isinstance(x, RobotStateReport))

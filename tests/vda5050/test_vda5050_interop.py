@@ -119,7 +119,7 @@ def _run_site(
     third_party: bool,
     scenario: str | None,
     timeout_s: float,
-    restart_broker_at_s: float | None = None,
+    restart_broker_at_hours: float | None = None,
 ) -> tuple[RunSummary, Observer, list[str], dict[str, int]]:
     project = paper_case_study()
     interface = new_interface()
@@ -165,8 +165,9 @@ def _run_site(
                     await adapter.connect()
                     site = await service.open_site("site", adapter, project)
                     restart = None
-                    if restart_broker_at_s is not None:
-                        restart = asyncio.create_task(_restart(broker, restart_broker_at_s))
+                    if restart_broker_at_hours is not None:
+                        at = epoch + restart_broker_at_hours * 3600.0 / SPEED
+                        restart = asyncio.create_task(_restart(broker, at - time.time()))
                     summary = await asyncio.wait_for(site.run(stop_when_stalled=False), timeout_s)
                     if restart is not None:
                         await restart
@@ -190,7 +191,7 @@ def _run_site(
 
 
 async def _restart(broker: Broker, after_s: float) -> None:
-    await asyncio.sleep(after_s)
+    await asyncio.sleep(max(0.0, after_s))
     await asyncio.to_thread(broker.stop)
     await asyncio.sleep(0.3)
     await asyncio.to_thread(broker.start)
@@ -234,7 +235,7 @@ DISRUPTIONS = """
 disruptions:
   - {at: 0.6, kind: robot_breakdown, robot: R2-1}
   - {at: 1.6, kind: robot_repair, robot: R2-1}
-  - {at: 2.2, kind: robot_silent, robot: R2-2, mode: drop, for_hours: 1.5}
+  - {at: 3.0, kind: robot_silent, robot: R2-2, mode: drop, for_hours: 1.5}
   - {at: 0.3, kind: task_slow, task: T10, factor: 1.5}
 """
 
@@ -242,15 +243,16 @@ disruptions:
 def test_case_study_survives_breakdown_a_vehicle_dropping_off_and_a_broker_restart(
     bus: Broker, tmp_path: Path
 ) -> None:
-    """Also the broker restarts mid-run (about 1.3 site hours in): every vehicle's will is
-    published and they all reconnect within the grace, so no running task is lost for it."""
+    """Also the broker restarts mid-run (1.2 site hours in, well apart from R2-2 dropping off
+    at 3.0): every vehicle's will is published and they all reconnect within the grace, so no
+    running task is lost for it."""
     summary, observer, problems, stats = _run_site(
         bus,
         tmp_path,
         third_party=False,
         scenario=DISRUPTIONS,
         timeout_s=90,
-        restart_broker_at_s=4.0,
+        restart_broker_at_hours=1.2,
     )
     shown = {"complete", "actual_makespan_hours", "plan_versions", "replan_reasons", "wall_s"}
     print(f"\ndisrupted: {summary.model_dump_json(include=shown)}")

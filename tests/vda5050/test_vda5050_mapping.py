@@ -13,7 +13,7 @@ from sitetwin.fleet.adapter import RobotAdapter, TaskOrder
 from sitetwin.fleet.vda5050 import VdaSettings, make_adapter
 from sitetwin.fleet.vda5050.actions import WORK_ACTION, base_task, choose_rule, task_stops
 from sitetwin.fleet.vda5050.broker import BrokerSettings
-from sitetwin.fleet.vda5050.fleetfile import FleetFile, load_fleet_file
+from sitetwin.fleet.vda5050.fleetfile import PAPER_FLEET, FleetFile, load_fleet_file
 from sitetwin.fleet.vda5050.messages import ActionView, ErrorView, StateView
 from sitetwin.fleet.vda5050.orders import StartNode, build_route, order_body
 from sitetwin.fleet.vda5050.team import Team
@@ -45,6 +45,13 @@ def _fleet(tmp_path: Path, text: str = FLEET) -> FleetFile:
     path = tmp_path / "fleet.yaml"
     path.write_text(text, encoding="utf-8")
     return load_fleet_file(path)
+
+
+def test_the_paper_fleet_file_covers_the_case_study() -> None:
+    fleet = load_fleet_file(PAPER_FLEET)
+    project = paper_case_study()
+    assert [v.robot for v in fleet.vehicles()] == [r.id for r in project.robots]
+    assert all(v.emulated for v in fleet.vehicles())
 
 
 def test_fleet_file_maps_robots_to_vehicles(tmp_path: Path) -> None:

@@ -72,6 +72,8 @@ __all__ = ["AdapterStats", "VdaAdapter"]
 log = logging.getLogger(__name__)
 
 _WATCH_S = 0.25
+MAX_PAYLOAD = 1 << 20
+"""Bytes; a bigger message is refused unread (a state of a real vehicle is a few kB)."""
 
 
 @dataclass
@@ -452,6 +454,9 @@ class VdaAdapter:
             return
         if not payload and sub is Topic.CONNECTION:
             return  # a retained message being cleared
+        if len(payload) > MAX_PAYLOAD:
+            self._reject(topic, f"{len(payload)} bytes, more than {MAX_PAYLOAD}")
+            return
         try:
             message = json.loads(payload)
         except (UnicodeDecodeError, json.JSONDecodeError) as e:

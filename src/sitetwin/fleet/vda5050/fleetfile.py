@@ -42,6 +42,7 @@ from sitetwin.fleet.vda5050.schema import schema_version
 from sitetwin.fleet.vda5050.topics import DEFAULT_INTERFACE, VehicleId, check_level
 
 __all__ = [
+    "PAPER_FLEET",
     "PLACEHOLDERS",
     "ActionRule",
     "ActionSpec",
@@ -59,6 +60,9 @@ PLACEHOLDERS = frozenset(
 """What ``{…}`` may name in an action parameter or description."""
 
 ParamValue = str | int | float | bool
+
+PAPER_FLEET = Path(__file__).parent / "examples" / "paper-fleet.yaml"
+"""A fleet file for the paper case study (every robot emulated)."""
 
 
 class _Frozen(BaseModel):
