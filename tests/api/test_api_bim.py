@@ -42,3 +42,18 @@ def test_model_download_and_elements(sqlite_url: str, tmp_path: Path) -> None:
         assert wall["state"] == "as_built"
         assert {e["state"] for e in elements if e["tasks"]} == {"as_built"}
         assert api.get(f"/api/sites/{SITE}").json()["has_bim"] is True
+
+        # The served model itself is as-run: every linked element is as-built in its IFC.
+        from sitetwin.bim.asbuilt import element_states
+        from sitetwin.bim.links import load_links
+
+        def downloaded_states() -> dict[str, str] | None:
+            data = api.get(f"/api/sites/{SITE}/bim/model.ifc").content
+            path = tmp_path / "downloaded.ifc"
+            path.write_bytes(data)
+            states = element_states(path)
+            return states if set(states.values()) == {"as-built"} else None
+
+        states = wait_for(downloaded_states, 60, what="as-built model")
+        linked = set(load_links(files.config.bim.links or "").elements)
+        assert linked and set(states) == linked

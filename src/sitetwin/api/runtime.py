@@ -21,9 +21,9 @@ from sitetwin.api import tables
 from sitetwin.api.auth import TokenStore
 from sitetwin.api.feed import Feed
 from sitetwin.api.fleets import make_fleet
-from sitetwin.api.registry import SiteConfig, SiteRegistry
+from sitetwin.api.registry import BimConfig, SiteConfig, SiteRegistry
 from sitetwin.domain.models import Project
-from sitetwin.errors import InputError, InvalidValueError
+from sitetwin.errors import InputError, InvalidValueError, SiteTwinError
 from sitetwin.fleet.sim import SimFleet
 from sitetwin.twin.errors import UnknownSiteError
 from sitetwin.twin.orchestrator import RunSummary, Site, TwinOptions, TwinService
@@ -47,6 +47,30 @@ def _warm_up() -> None:
 
 class SiteExistsError(InputError):
     """A new site's id is taken (by an open site or by a log in the database)."""
+
+
+async def _write_back(bim: BimConfig, site: Site) -> None:
+    """Keep the site's IFC model as-run (``bim.sync``): the log first, then each new event.
+
+    ifcopenshell is blocking, so writes run in a thread; a model that cannot take an event
+    (say, a task it has no IfcTask for) is logged and never stops the site.
+    """
+    from sitetwin.bim.links import load_links
+    from sitetwin.bim.sync import AsRunModel
+
+    link = await asyncio.to_thread(load_links, bim.links or "")
+    model: AsRunModel | None = None
+    async for event in site.follow():
+        if model is None:
+            if site.state.project is None:
+                continue
+            model = await asyncio.to_thread(AsRunModel, bim.model, site.project, link)
+        try:
+            await asyncio.to_thread(model.write, event)
+        except SiteTwinError as e:
+            log.warning(
+                "site %s: as-built write-back of revision %d: %s", site.id, event.revision, e
+            )
 
 
 @dataclass
@@ -82,6 +106,7 @@ class Runtime:
         self.service = TwinService(self.store, self.options)
         self.boot = list(boot)
         self.handles: dict[str, SiteHandle] = {}
+        self._write_backs: dict[str, asyncio.Task[None]] = {}
         self.started = False
         self.failed: dict[str, str] = {}
         """Saved sites that could not be opened, with the reason."""
@@ -123,6 +148,10 @@ class Runtime:
             schedule_operator(site, config.fleet.scenario.operator)
             handle = SiteHandle(config=config, site=site, sim=sim, feed=Feed(site))
             handle.task = asyncio.create_task(self._run(handle), name=f"site {config.id}")
+            if config.bim is not None and config.bim.links is not None:
+                self._write_backs[config.id] = asyncio.create_task(
+                    _write_back(config.bim, site), name=f"as-built {config.id}"
+                )
             self.handles[config.id] = handle
             self.failed.pop(config.id, None)
             return handle
@@ -150,6 +179,10 @@ class Runtime:
 
     async def close(self) -> None:
         """Stop every site's loop, close the fleets, the feeds and the store."""
+        for task in self._write_backs.values():
+            task.cancel()
+            with contextlib.suppress(BaseException):
+                await task
         for handle in self.handles.values():
             handle.site.stop()
         for handle in self.handles.values():

@@ -4,12 +4,13 @@ The log is the truth; the model follows it. The first adopted plan becomes the m
 4D schedule (``write_schedule``), then every ``task_started`` / ``task_finished`` event marks
 its IfcTask and products (``mark_started`` / ``mark_as_built``). Site hours become datetimes
 from the schedule's start. Writing the same event twice changes nothing, so a restarted
-follower may replay from any revision.
+follower may replay from any revision. The service runs one per site with a BIM model
+(``api.runtime``), writing in a thread because ifcopenshell blocks.
 """
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator, Iterable
+from collections.abc import Iterable
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
 
@@ -69,8 +70,3 @@ class AsRunModel:
     def write_all(self, events: Iterable[Event]) -> int:
         """Apply events in revision order; returns how many wrote the model."""
         return sum(self.write(e) for e in events)
-
-    async def follow(self, events: AsyncIterator[Event]) -> None:
-        """Write back as a site runs (``async for`` over ``Site.follow()``)."""
-        async for event in events:
-            self.write(event)
