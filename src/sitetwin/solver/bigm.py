@@ -26,7 +26,7 @@ from ortools.sat.python import cp_model
 
 from sitetwin.domain.models import Assignment, Plan, Project
 from sitetwin.errors import InputError, SolverError
-from sitetwin.solver.instance import Instance, build_instance, units_up
+from sitetwin.solver.instance import Instance, units_up
 from sitetwin.solver.objective import (
     STATUS,
     Clock,
@@ -37,8 +37,8 @@ from sitetwin.solver.objective import (
     sorted_plan,
 )
 from sitetwin.solver.options import SolveOptions
-from sitetwin.solver.result import ModelSize, Result, Status
-from sitetwin.solver.solve import unstaffable
+from sitetwin.solver.result import Result, Status
+from sitetwin.solver.solve import prepare
 
 __all__ = ["BigMModel", "replan_bigm", "solve_bigm"]
 
@@ -252,23 +252,15 @@ def solve_bigm(
 ) -> Result:
     """Solve ``project`` with the paper's big-M model (same contract as ``solver.solve``)."""
     options = options or SolveOptions()
-    if not project.has_fleet:
-        raise InputError("the project has no fleet: give robot counts", field="fleet")
     if project.capability_mode != "amounts":
         raise InputError(
             "the big-M reference model implements the paper's additive capabilities only",
             field="capability_mode",
         )
-    clock = Clock(options.time_limit_s)
-    inst = build_instance(project, options, previous=previous, at_hours=at_hours)
-    if missing := unstaffable(inst):
-        return Result(
-            status=Status.INFEASIBLE,
-            wall_s=clock.elapsed(),
-            size=ModelSize(variables=0, constraints=0),
-            message=missing,
-        )
-    return _Solve(inst, clock).run()
+    prepared = prepare(project, options, previous, at_hours)
+    if isinstance(prepared, Result):
+        return prepared
+    return _Solve(*prepared).run()
 
 
 def replan_bigm(

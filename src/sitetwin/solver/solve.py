@@ -20,7 +20,7 @@ from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.pooled import PooledModel
 from sitetwin.solver.result import ModelSize, Result, Status
 
-__all__ = ["evaluate", "replan", "solve", "unstaffable"]
+__all__ = ["evaluate", "prepare", "replan", "solve", "unstaffable"]
 
 
 def solve(
@@ -35,7 +35,16 @@ def solve(
     With ``previous`` and ``at_hours`` this replans: work started by then is frozen and
     deviations from ``previous`` are penalised (see ``replan``).
     """
-    options = options or SolveOptions()
+    prepared = prepare(project, options or SolveOptions(), previous, at_hours)
+    if isinstance(prepared, Result):
+        return prepared
+    return _Solve(*prepared).run()
+
+
+def prepare(
+    project: Project, options: SolveOptions, previous: Plan | None, at_hours: float | None
+) -> tuple[Instance, Clock] | Result:
+    """The instance and the solve's clock, or the result when no model is needed."""
     if not project.has_fleet:
         raise InputError("the project has no fleet: give robot counts", field="fleet")
     clock = Clock(options.time_limit_s)
@@ -47,7 +56,7 @@ def solve(
             size=ModelSize(variables=0, constraints=0),
             message=missing,
         )
-    return _Solve(inst, clock).run()
+    return inst, clock
 
 
 def replan(
