@@ -26,10 +26,19 @@ def test_model_download_and_elements(sqlite_url: str, tmp_path: Path) -> None:
         assert r.headers["etag"] == f'"{hashlib.sha256(r.content).hexdigest()}"'
         assert r.headers["content-type"].startswith("application/x-step")
         assert "demo-building.ifc" in r.headers["content-disposition"]
-        same = api.get(
-            f"/api/sites/{SITE}/bim/model.ifc", headers={"If-None-Match": r.headers["etag"]}
-        )
-        assert same.status_code == 304 and not same.content
+
+        def revalidated() -> bool | None:
+            """304 for an unchanged model; a model written meanwhile has a new ETag."""
+            first = api.get(f"/api/sites/{SITE}/bim/model.ifc")
+            tag = first.headers["etag"]
+            again = api.get(f"/api/sites/{SITE}/bim/model.ifc", headers={"If-None-Match": tag})
+            if again.status_code == 304:
+                assert not again.content
+                return True
+            assert again.status_code == 200 and again.headers["etag"] != tag
+            return None
+
+        wait_for(revalidated, 60, what="an unchanged model to revalidate")
 
         wait_for(lambda: True if not server.runtime.handle(SITE).running else None, 60, what="run")
         elements = api.get(f"/api/sites/{SITE}/bim/elements").json()

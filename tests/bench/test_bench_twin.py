@@ -36,15 +36,16 @@ def test_a_small_bench_end_to_end(tmp_path: Path) -> None:
     out = tmp_path / "report"
     args = ["twin", "--out", str(out), "--tasks", "14", "--robots", "7", "--clients", "2"]
     args += ["--stream-speed", "7200", "--stream-seconds", "15", "--store-events", "50"]
-    args += ["--time-limit", "2"]
+    args += ["--time-limit", "2", "--burst-reports", "500"]
     done = CliRunner().invoke(bench_app, args)
     assert done.exit_code == 0, done.output
     report = json.loads((out / "report.json").read_text())
     assert report["ok"] is True
     assert report["run"]["complete"] and report["run"]["plans_checked"] >= 2
     assert report["run"]["plan_violations"] == []
-    assert report["stream"]["every_client_in_order"] and report["stream"]["live_messages"] > 0
+    (stream,) = report["stream"]
+    assert stream["every_client_in_order"] and stream["live_messages"] > 0
     assert set(report["measured"]) == set(TARGETS)
     assert report["command"].startswith("sitetwin bench twin --out ")
     text = (out / "report.md").read_text()
-    assert "p95 event → SSE delivery, 2 clients" in text and "while a replan runs" in text
+    assert "p95 event → SSE delivery, 2 clients, 7200x" in text and "while a replan runs" in text

@@ -23,19 +23,22 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True, slots=True)
 class Outgoing:
-    """An event as a stream sends it: encoded once, shared by every client."""
+    """An event as a stream sends it: one SSE message, encoded once, shared by every client."""
 
     revision: int
     type: str
-    data: str
+    frame: bytes
+    """``id: REV``, ``event: TYPE``, ``data: JSON`` (one line: the JSON is compact)."""
 
 
-LAGGING = Outgoing(revision=-1, type="", data="")
+LAGGING = Outgoing(revision=-1, type="", frame=b"")
 """Put in a queue that overflowed: the stream reads the log again."""
 
 
 def outgoing(event: Event) -> Outgoing:
-    return Outgoing(revision=event.revision, type=event.type, data=event.model_dump_json())
+    data = event.model_dump_json()
+    frame = f"id: {event.revision}\r\nevent: {event.type}\r\ndata: {data}\r\n\r\n".encode()
+    return Outgoing(revision=event.revision, type=event.type, frame=frame)
 
 
 class Feed:

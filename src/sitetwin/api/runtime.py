@@ -62,9 +62,11 @@ async def _write_back(bim: BimConfig, site: Site) -> None:
     model: AsRunModel | None = None
     async for event in site.follow():
         if model is None:
-            if site.state.project is None:
+            project = site.state.initial_project
+            if project is None:
                 continue
-            model = await asyncio.to_thread(AsRunModel, bim.model, site.project, link)
+            # The log starts with plan v1 of the project as loaded, not as it is now.
+            model = await asyncio.to_thread(AsRunModel, bim.model, project, link)
         try:
             await asyncio.to_thread(model.write, event)
         except SiteTwinError as e:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import socket
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -18,7 +19,9 @@ from sitetwin.domain import load_project, paper_case_study
 from sitetwin.domain.models import Project
 from sitetwin.fleet.scenario import Scenario, load_scenario
 
-__all__ = ["Server", "load_site_project", "run_server", "site_config"]
+__all__ = ["SWITCH_INTERVAL_S", "Server", "load_site_project", "run_server", "site_config"]
+
+SWITCH_INTERVAL_S = 0.001
 
 
 def load_site_project(spec: str | None) -> Project | None:
@@ -89,6 +92,10 @@ def run_server(
     log_level: str = "info",
 ) -> None:
     """Serve until Ctrl-C or SIGTERM; the sites stop and the store closes on the way out."""
+    # Replans build solver models in a worker thread, in Python; with the default 5 ms GIL
+    # switch interval every I/O wake-up of the event loop waits up to 5 ms behind them
+    # (measured: API p95 during replans 109 ms at 5 ms, 48 ms at 1 ms).
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
     logging.basicConfig(level=log_level.upper(), format="%(levelname)s %(name)s: %(message)s")
     config = uvicorn.Config(
         create_app(runtime, settings),

@@ -45,36 +45,48 @@ def parse_types(text: str | None) -> frozenset[str] | None:
     return wanted
 
 
-def _message(item: Outgoing) -> ServerSentEvent:
-    return ServerSentEvent(data=item.data, id=str(item.revision), event=item.type)
-
-
 async def event_stream(
     handle: SiteHandle, since: int, types: frozenset[str] | None, retry_ms: int
-) -> AsyncIterator[ServerSentEvent]:
-    """Every event after ``since``, then each new one as it is stored."""
+) -> AsyncIterator[ServerSentEvent | bytes]:
+    """Every event after ``since``, then each new one as it is stored.
+
+    Events waiting together go out in one write (a burst of reports costs one send per
+    client, not one per event)."""
     queue = handle.feed.subscribe()
+
+    def wanted(item: Outgoing) -> bool:
+        return types is None or item.type in types
+
     try:
         yield ServerSentEvent(comment=f"site {handle.config.id} after {since}", retry=retry_ms)
         last = since
         while True:
             while True:  # catch up from the log, a page at a time
-                page = handle.site.events(since=last, limit=PAGE)
-                for event in page:
-                    last = event.revision
-                    if types is None or event.type in types:
-                        yield _message(outgoing(event))
+                page = [outgoing(e) for e in handle.site.events(since=last, limit=PAGE)]
+                if page:
+                    last = page[-1].revision
+                    caught_up = b"".join(item.frame for item in page if wanted(item))
+                    if caught_up:
+                        yield caught_up
                 if len(page) < PAGE:
                     break
-            while True:  # live, until something is missing
-                item = await queue.get()
-                if item is LAGGING or item.revision > last + 1:
-                    handle.feed.ensure_running()
-                    break
-                if item.revision <= last:
-                    continue
-                last = item.revision
-                if types is None or item.type in types:
-                    yield _message(item)
+            behind = False
+            while not behind:  # live, until something is missing
+                batch = [await queue.get()]
+                while not queue.empty() and len(batch) < PAGE:
+                    batch.append(queue.get_nowait())
+                frames: list[bytes] = []
+                for item in batch:
+                    if item is LAGGING or item.revision > last + 1:
+                        handle.feed.ensure_running()
+                        behind = True
+                        break
+                    if item.revision <= last:
+                        continue
+                    last = item.revision
+                    if wanted(item):
+                        frames.append(item.frame)
+                if frames:
+                    yield b"".join(frames)
     finally:
         handle.feed.unsubscribe(queue)

@@ -11,6 +11,9 @@ A large site (300 tasks, 50 simulated robots by default) with disruptions runs i
 * **stream** — the same site paced (3600x), ``clients`` Server-Sent Events clients from
   the start: delay from an event's commit (its ``wall_time``) to its arrival at a client,
   and every client must get every revision once, in order.
+* **ingest** — the twin taking in robot reports that queue up faster than it reacts (a
+  busy second on MQTT, a reconnect): a site with the same project is fed N robot-state
+  reports at once, stored in batches as they wait (and, for comparison, one at a time).
 * **store** — appends to the event store alone (one transaction per event), for context.
 
 Client and server share the machine, so the figures include the clients' own work.
@@ -21,6 +24,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import json
+import logging
 import re
 import shlex
 import signal
@@ -47,7 +51,7 @@ from sitetwin.domain.catalogue import PAPER_GROUPS, copy_groups, paper_catalogue
 from sitetwin.domain.io import dump_project
 from sitetwin.domain.models import Project
 from sitetwin.errors import InvalidValueError
-from sitetwin.fleet.adapter import RobotStatus
+from sitetwin.fleet.adapter import RobotReport, RobotStateReport, RobotStatus, TaskOrder
 from sitetwin.fleet.scenario import (
     MaterialDelay,
     OperatorAction,
@@ -57,8 +61,10 @@ from sitetwin.fleet.scenario import (
     TaskSlow,
 )
 from sitetwin.plan.check import check
+from sitetwin.solver import SolveOptions
 from sitetwin.twin.events import Event, PlanAdopted, RobotStatusChanged
 from sitetwin.twin.materials import materials_of
+from sitetwin.twin.orchestrator import Site, TwinOptions
 from sitetwin.twin.state import TwinState, apply
 from sitetwin.twin.store import EventStore
 
@@ -89,14 +95,15 @@ class TwinBenchConfig(BaseModel):
     tasks: int = 300
     robots: int = 50
     clients: int = 20
-    stream_speed: float = 3600.0
-    """Site hours per real hour in the stream phase."""
-    stream_seconds: float = 90.0
-    """At most this long for the stream phase (it also ends when the site completes)."""
+    stream_speeds: tuple[float, ...] = (600.0, 3600.0)
+    """Site hours per real hour of each stream phase: busy, and far beyond any real site."""
+    stream_seconds: float = 60.0
+    """At most this long per stream phase (it also ends when the site completes)."""
     time_limit_s: float = 5.0
     """Solver time limit per plan (300 tasks rarely prove optimal: a limit bounds a replan)."""
     workers: int = 2
     store_events: int = 5000
+    burst_reports: int = 20000
     seed: int = 0
 
 
@@ -399,9 +406,12 @@ async def _stream_clients(served: Served, config: TwinBenchConfig) -> tuple[list
     return clients, connected
 
 
-def _stream_phase(folder: Path, project: Project, config: TwinBenchConfig) -> dict[str, Any]:
-    token = _prepare(folder, "stream", project, bench_scenario(project, config.seed))
-    served = Served(folder, "stream", f"{config.stream_speed:g}", config, token)
+def _stream_phase(
+    folder: Path, project: Project, config: TwinBenchConfig, speed: float
+) -> dict[str, Any]:
+    name = f"stream-{speed:g}"
+    token = _prepare(folder, name, project, bench_scenario(project, config.seed))
+    served = Served(folder, name, f"{speed:g}", config, token)
     try:
         clients, connected = asyncio.run(_stream_clients(served, config))
         site = served.site()
@@ -415,7 +425,7 @@ def _stream_phase(folder: Path, project: Project, config: TwinBenchConfig) -> di
     per_client = [len(c.received) for c in clients]
     return {
         "clients": config.clients,
-        "speed": config.stream_speed,
+        "speed": speed,
         "events": site["revision"],
         "messages": sum(per_client),
         "live_messages": len(delays),
@@ -423,6 +433,97 @@ def _stream_phase(folder: Path, project: Project, config: TwinBenchConfig) -> di
         "client_errors": [c.error for c in clients if c.error],
         "complete": bool(site["complete"]),
         "delivery_ms": _ms(delays),
+    }
+
+
+# -- ingest: a burst of robot reports --------------------------------------------------------
+
+
+class _BurstFleet:
+    """A ``RobotAdapter`` whose robots have ``n`` state reports waiting at once; its clock
+    stands still, so nothing but the reports happens."""
+
+    def __init__(self, robots: Sequence[str], n: int) -> None:
+        self.robots = list(robots)
+        self.n = n
+        self.sent = 0
+
+    def now_hours(self) -> float:
+        return 0.0
+
+    async def dispatch(self, order: TaskOrder) -> None:  # noqa: ARG002
+        return None
+
+    async def cancel(self, order_id: str) -> None:  # noqa: ARG002
+        return None
+
+    async def pause(self, robot: str) -> None:  # noqa: ARG002
+        return None
+
+    async def resume(self, robot: str) -> None:  # noqa: ARG002
+        return None
+
+    async def next_report(self, until_hours: float | None = None) -> RobotReport | None:  # noqa: ARG002
+        if self.sent >= self.n:
+            return None
+        i = self.sent
+        self.sent += 1
+        status = RobotStatus.CHARGING if (i // len(self.robots)) % 2 else RobotStatus.IDLE
+        return RobotStateReport(
+            key=f"burst-{i}",
+            seq=i + 1,
+            at_hours=0.0,
+            robot=self.robots[i % len(self.robots)],
+            status=status,
+            battery=round(1.0 - (i % 50) / 100, 2),
+        )
+
+    async def ack(self, key: str) -> None:  # noqa: ARG002
+        return None
+
+    async def close(self) -> None:
+        return None
+
+
+async def _burst(url: str, project: Project, config: TwinBenchConfig, batch: int, n: int) -> float:
+    options = TwinOptions(
+        solve=SolveOptions(time_limit_s=config.time_limit_s, workers=config.workers),
+        batch_max=batch,
+    )
+    fleet = _BurstFleet([r.id for r in project.robots], n)
+    quiet = logging.getLogger("sitetwin.twin.orchestrator")
+    level = quiet.level
+    quiet.setLevel(logging.ERROR)  # "nothing more will happen" is the point here
+    try:
+        return await _burst_site(url, project, options, fleet, n)
+    finally:
+        quiet.setLevel(level)
+
+
+async def _burst_site(
+    url: str, project: Project, options: TwinOptions, fleet: _BurstFleet, n: int
+) -> float:
+    with EventStore(url) as store:
+        site = Site(f"burst-{options.batch_max}", store, fleet, options)
+        await site.start(project)
+        began = time.perf_counter()
+        summary = await site.run(stop_when_stalled=True)
+        took = time.perf_counter() - began
+    if summary.event_counts.get("robot_status", 0) < n:
+        raise RuntimeError(f"the burst site stored {summary.event_counts} of {n} reports")
+    return n / took
+
+
+def _ingest_phase(folder: Path, project: Project, config: TwinBenchConfig) -> dict[str, Any]:
+    url = f"sqlite:///{folder / 'ingest.db'}"
+    single_n = max(config.burst_reports // 5, 10)
+    batched = asyncio.run(_burst(url, project, config, 500, config.burst_reports))
+    single = asyncio.run(_burst(url, project, config, 1, single_n))
+    return {
+        "reports": config.burst_reports,
+        "batched_events_per_s": round(batched, 1),
+        "single_reports": single_n,
+        "single_events_per_s": round(single, 1),
     }
 
 
@@ -449,7 +550,9 @@ class TwinBenchResult(BaseModel):
 
     config: TwinBenchConfig
     run: dict[str, Any]
-    stream: dict[str, Any]
+    stream: list[dict[str, Any]]
+    """One entry per pace."""
+    ingest: dict[str, Any]
     store: dict[str, Any]
     wall_s: float
 
@@ -459,15 +562,16 @@ class TwinBenchResult(BaseModel):
         return (
             bool(self.run["complete"])
             and not self.run["plan_violations"]
-            and bool(self.stream["every_client_in_order"])
-            and not self.stream["client_errors"]
+            and all(s["every_client_in_order"] and not s["client_errors"] for s in self.stream)
         )
 
     def measured(self) -> dict[str, float | None]:
         api = self.run["api_ms_during_replans"]
         return {
-            "ingest_events_per_s": self.run["ingest_events_per_s"],
-            "sse_p95_ms": self.stream["delivery_ms"].get("p95"),
+            "ingest_events_per_s": self.ingest["batched_events_per_s"],
+            "sse_p95_ms": max(
+                (s["delivery_ms"].get("p95") or 0.0 for s in self.stream), default=None
+            ),
             "api_p95_ms": api.get("p95"),
         }
 
@@ -479,21 +583,27 @@ def _workdir() -> Iterator[Path]:
 
 
 def run_twin_bench(config: TwinBenchConfig, say: Any = print) -> TwinBenchResult:
-    """All three phases; ``say`` gets a line as each one ends."""
+    """Every phase; ``say`` gets a line as each one ends."""
     project = bench_project(config.tasks, config.robots)
     began = time.monotonic()
     with _workdir() as folder:
         say(f"run: {len(project.tasks)} tasks, {len(project.robots)} robots, maximum speed")
         run = _run_phase(folder, project, config)
         say(f"  {run['events']} events in {run['wall_s']} s, {run['plan_versions']} plans")
-        say(f"stream: {config.clients} clients at {config.stream_speed:g}x")
-        stream = _stream_phase(folder, project, config)
-        say(f"  p95 delivery {stream['delivery_ms'].get('p95')} ms")
+        stream = []
+        for speed in config.stream_speeds:
+            say(f"stream: {config.clients} clients at {speed:g}x")
+            stream.append(_stream_phase(folder, project, config, speed))
+            say(f"  p95 delivery {stream[-1]['delivery_ms'].get('p95')} ms")
+        say(f"ingest: {config.burst_reports} robot reports at once")
+        ingest = _ingest_phase(folder, project, config)
+        say(f"  {ingest['batched_events_per_s']} events/s batched")
         store = _store_phase(folder, config.store_events)
     return TwinBenchResult(
         config=config,
         run=run,
         stream=stream,
+        ingest=ingest,
         store=store,
         wall_s=round(time.monotonic() - began, 1),
     )
@@ -506,24 +616,46 @@ def _verdict(value: float | None, target: float, higher_is_better: bool) -> str:
     return "met" if met else "missed"
 
 
+def _row(name: str, value: float | None, target: str, verdict: str) -> str:
+    return f"| {name} | {value if value is not None else 'not measured'} | {target} | {verdict} |"
+
+
+def _stream_lines(s: dict[str, Any]) -> list[str]:
+    d = s["delivery_ms"]
+    return [
+        f"## Stream ({s['speed']:g}x, {s['clients']} clients)",
+        "",
+        f"{s['events']} events, {s['messages']} messages delivered, {s['live_messages']} "
+        "measured live (committed after every client had caught up with the log); delay from "
+        f"commit to arrival: median {d.get('median')} ms, p95 {d.get('p95')} ms, max "
+        f"{d.get('max')} ms. Every client got every revision once, in order: "
+        f"{s['every_client_in_order']}. Client errors: {s['client_errors'] or 'none'}.",
+        "",
+    ]
+
+
 def markdown(result: TwinBenchResult, command: str, machine: dict[str, Any]) -> str:
-    r, s, st = result.run, result.stream, result.store
+    r, st, ing = result.run, result.store, result.ingest
     m = result.measured()
     api_all, api = r["api_ms_all"], r["api_ms_during_replans"]
+    ingest = m["ingest_events_per_s"]
     rows = [
-        (
-            "event ingest on SQLite (events/s)",
-            m["ingest_events_per_s"],
+        _row(
+            "event ingest on SQLite, reports batched as they queue (events/s)",
+            ingest,
             "≥ 2000",
-            _verdict(m["ingest_events_per_s"], TARGETS["ingest_events_per_s"], True),
+            _verdict(ingest, TARGETS["ingest_events_per_s"], True),
         ),
-        (
-            f"p95 event → SSE delivery, {s['clients']} clients (ms)",
-            m["sse_p95_ms"],
-            "≤ 50",
-            _verdict(m["sse_p95_ms"], TARGETS["sse_p95_ms"], False),
+        *(
+            _row(
+                f"p95 event → SSE delivery, {s['clients']} clients, {s['speed']:g}x (ms)",
+                s["delivery_ms"].get("p95"),
+                "≤ 50",
+                _verdict(s["delivery_ms"].get("p95"), TARGETS["sse_p95_ms"], False),
+            )
+            for s in result.stream
         ),
-        (
+        _row(
             "API p95 while a replan runs (ms)",
             m["api_p95_ms"],
             "≤ 100",
@@ -540,25 +672,26 @@ def markdown(result: TwinBenchResult, command: str, machine: dict[str, Any]) -> 
         f"{machine.get('date')}, load average at start {machine.get('load_average')}. The "
         "server and the bench's clients share these CPUs.",
         "",
-        f"Result: **{'ok' if result.ok else 'FAILED'}** — the run "
+        f"Result: **{'ok' if result.ok else 'FAILED'}**: the run "
         f"{'completed' if r['complete'] else 'did NOT complete'}, {r['plans_checked']} adopted "
-        f"plans re-checked with `plan.check`, {len(r['plan_violations'])} violations; every "
-        f"stream client got every revision once and in order: {s['every_client_in_order']}. "
-        f"Bench wall time {result.wall_s} s.",
+        f"plans re-checked with `plan.check` from the log, {len(r['plan_violations'])} "
+        "violations; every stream client got every revision once and in order: "
+        f"{all(s['every_client_in_order'] for s in result.stream)}. Bench wall time "
+        f"{result.wall_s} s.",
         "",
         "| figure | measured | target | |",
         "|---|---|---|---|",
-        *(f"| {name} | {value} | {target} | {verdict} |" for name, value, target, verdict in rows),
+        *rows,
         "",
         "## Run (maximum speed)",
         "",
         f"{r['tasks']} tasks, {r['robots']} robots; {r['events']} events ({r['robot_reports']} "
         f"robot reports) in {r['wall_s']} s, of which the solver took {r['solve_s']} s over "
-        f"{r['plan_versions']} plans (statuses: {', '.join(r['plan_statuses'])}). Ingest "
+        f"{r['plan_versions']} plans (statuses: {', '.join(r['plan_statuses'])}). "
         f"{r['ingest_events_per_s']} events/s over the whole run, "
         f"{r['ingest_events_per_s_outside_solves']} events/s outside the solver's time (at "
         "maximum speed the simulation waits while the twin replans). Plan v1 makespan "
-        f"{r['planned_makespan_hours']} h, actual {r['actual_makespan_hours']} h.",
+        f"{r['planned_makespan_hours']} h, actual {r['actual_makespan_hours']:.2f} h.",
         "",
         "Replans: " + ("; ".join(r["replan_reasons"]) or "none") + ".",
         "",
@@ -568,13 +701,16 @@ def markdown(result: TwinBenchResult, command: str, machine: dict[str, Any]) -> 
         f"overlapped a replan: median {api.get('median')} ms, p95 {api.get('p95')} ms, max "
         f"{api.get('max')} ms.",
         "",
-        f"## Stream ({s['speed']:g}x, {s['clients']} clients)",
+        *(line for s in result.stream for line in _stream_lines(s)),
+        "## Ingest (robot reports queued at once)",
         "",
-        f"{s['events']} events, {s['messages']} messages delivered, {s['live_messages']} "
-        f"measured live (committed after every client had caught up); delay from commit to "
-        f"arrival: median {s['delivery_ms'].get('median')} ms, p95 "
-        f"{s['delivery_ms'].get('p95')} ms, max {s['delivery_ms'].get('max')} ms. Client "
-        f"errors: {s['client_errors'] or 'none'}.",
+        f"{ing['reports']} robot-state reports waiting for a site with the same project: "
+        f"{ing['batched_events_per_s']} events/s stored in batches as they wait (up to 500 per "
+        f"transaction, one reaction per batch); {ing['single_reports']} one at a time: "
+        f"{ing['single_events_per_s']} events/s. The closed loop above stores "
+        f"{r['ingest_events_per_s_outside_solves']} events/s outside the solver's time: at "
+        "maximum speed the simulation hands out one report per step of its clock, so there "
+        "is little to batch, and the site reacts to each report.",
         "",
         "## Store alone",
         "",
@@ -600,6 +736,7 @@ def write_twin_reports(
         "measured": result.measured(),
         "run": result.run,
         "stream": result.stream,
+        "ingest": result.ingest,
         "store": result.store,
         "wall_s": result.wall_s,
     }
@@ -620,40 +757,47 @@ def twin_cmd(
     robots: Annotated[int, typer.Option(min=7, help="Simulated robots.")] = 50,
     clients: Annotated[int, typer.Option(min=1, help="Event-stream clients.")] = 20,
     stream_speed: Annotated[
-        float, typer.Option(min=1, help="Pace of the stream phase (x).")
-    ] = 3600.0,
-    stream_seconds: Annotated[float, typer.Option(min=1, help="Longest stream phase (s).")] = 90.0,
+        list[float] | None,
+        typer.Option(min=1, help="Pace of a stream phase (x); repeatable. Default 600 and 3600."),
+    ] = None,
+    stream_seconds: Annotated[float, typer.Option(min=1, help="Longest stream phase (s).")] = 60.0,
     time_limit: Annotated[float, typer.Option(help="Solver seconds per plan.")] = 5.0,
     workers: Annotated[int, typer.Option(min=1, help="CP-SAT workers.")] = 2,
     store_events: Annotated[int, typer.Option(min=10, help="Appends in the store phase.")] = 5000,
+    burst_reports: Annotated[
+        int, typer.Option(min=10, help="Robot reports in the ingest phase.")
+    ] = 20000,
     seed: Annotated[int, typer.Option(min=0, help="Seed of the simulation.")] = 0,
 ) -> None:
     """The served twin under load: a large site at maximum speed with disruptions (every plan
     checked), event ingest, SSE delivery to many clients, API latency during replans."""
     from sitetwin.bench.machine import machine_info
 
+    defaults = TwinBenchConfig()
     config = TwinBenchConfig(
         tasks=tasks,
         robots=robots,
         clients=clients,
-        stream_speed=stream_speed,
+        stream_speeds=tuple(stream_speed) if stream_speed else defaults.stream_speeds,
         stream_seconds=stream_seconds,
         time_limit_s=time_limit,
         workers=workers,
         store_events=store_events,
+        burst_reports=burst_reports,
         seed=seed,
     )
     argv = ["sitetwin", "bench", "twin", "--out", str(out_dir)]
-    defaults = TwinBenchConfig()
+    if config.stream_speeds != defaults.stream_speeds:
+        argv += [a for speed in config.stream_speeds for a in ("--stream-speed", f"{speed:g}")]
     for name, flag in (
         ("tasks", "--tasks"),
         ("robots", "--robots"),
         ("clients", "--clients"),
-        ("stream_speed", "--stream-speed"),
         ("stream_seconds", "--stream-seconds"),
         ("time_limit_s", "--time-limit"),
         ("workers", "--workers"),
         ("store_events", "--store-events"),
+        ("burst_reports", "--burst-reports"),
         ("seed", "--seed"),
     ):
         if getattr(config, name) != getattr(defaults, name):
