@@ -1,5 +1,8 @@
 """The browser for the UI tests: Playwright driving Debian's Chromium (never a downloaded
-browser), one profile for the session; each test opens its own pages."""
+browser), one profile per test module; each test opens its own pages.
+
+Module scope, not session: Playwright's sync API keeps an event loop running in the main
+thread while it is open, which would break every later test that calls ``asyncio.run``."""
 
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ from sitetwin.bench.uiserve import chromium, find_chromium
 from ui.support import Watched
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def playwright() -> Iterator[Playwright]:
     if find_chromium() is None:
         pytest.fail("no Chromium: run scripts/bootstrap.sh (apt-get install chromium)")
@@ -20,7 +23,7 @@ def playwright() -> Iterator[Playwright]:
         yield p
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser(playwright: Playwright) -> Iterator[BrowserContext]:
     with chromium(playwright, viewport={"width": 1280, "height": 800}) as ctx:
         yield ctx
