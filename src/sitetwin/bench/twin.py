@@ -691,7 +691,7 @@ def markdown(result: TwinBenchResult, command: str, machine: dict[str, Any]) -> 
         f"{r['ingest_events_per_s']} events/s over the whole run, "
         f"{r['ingest_events_per_s_outside_solves']} events/s outside the solver's time (at "
         "maximum speed the simulation waits while the twin replans). Plan v1 makespan "
-        f"{r['planned_makespan_hours']} h, actual {r['actual_makespan_hours']:.2f} h.",
+        f"{r['planned_makespan_hours']:.2f} h, actual {r['actual_makespan_hours']:.2f} h.",
         "",
         "Replans: " + ("; ".join(r["replan_reasons"]) or "none") + ".",
         "",
