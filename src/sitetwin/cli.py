@@ -252,14 +252,26 @@ def serve_cmd(
     fleet: Annotated[FleetKind, typer.Option(help="Simulated robots or VDA 5050.")] = (
         FleetKind.sim
     ),
-    speed: Annotated[str, typer.Option(help="Site hours per real hour, or 'max'.")] = "60",
+    speed: Annotated[
+        str | None,
+        typer.Option(help="Site hours per real hour, or 'max' (default: sim 60, vda5050 1)."),
+    ] = None,
     db: DbOpt = None,
     port: Annotated[int, typer.Option(min=0, max=65535)] = 8000,
     host: Annotated[str, typer.Option()] = "127.0.0.1",
     scenario: Annotated[
         Path | None, typer.Option(help="Scripted disruptions (YAML) for the simulation.")
     ] = None,
-    broker: Annotated[str | None, typer.Option(help="mqtt://HOST:PORT (VDA 5050).")] = None,
+    broker: Annotated[
+        str | None, typer.Option(help="mqtt[s]://[USER:PASSWORD@]HOST:PORT (VDA 5050).")
+    ] = None,
+    fleet_file: Annotated[
+        Path | None, typer.Option(help="VDA 5050 fleet file: which vehicle each robot is.")
+    ] = None,
+    epoch: Annotated[
+        float | None,
+        typer.Option(help="VDA 5050, new site: Unix time of site hour 0 (default: now)."),
+    ] = None,
     site: Annotated[str, typer.Option(help="Site id.")] = "default",
     seed: Annotated[int, typer.Option(help="Seed of the simulation.")] = 0,
     bim_model: Annotated[Path | None, typer.Option(help="The site's IFC model.")] = None,
@@ -275,13 +287,16 @@ def serve_cmd(
     from sitetwin.api.serve import load_site_project, run_server, site_config
     from sitetwin.twin.orchestrator import TwinOptions
 
+    pace = _speed(speed) if speed is not None else (60.0 if fleet is FleetKind.sim else 1.0)
     config = site_config(
         site,
         fleet=fleet.value,
-        speed=_speed(speed),
+        speed=pace,
         seed=seed,
         scenario=scenario,
         broker=broker,
+        fleet_file=fleet_file,
+        epoch=epoch,
         bim_model=bim_model,
         bim_links=bim_links,
         duplicate_rate=duplicate_rate,

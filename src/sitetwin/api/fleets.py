@@ -8,8 +8,10 @@ HTTP requests until the run is over.
 from __future__ import annotations
 
 import asyncio
-import importlib
-from typing import Any
+import os
+import secrets
+import time
+from datetime import datetime
 
 from sitetwin.api.registry import SiteConfig
 from sitetwin.domain.models import Project
@@ -20,9 +22,9 @@ from sitetwin.fleet.sim import SimConfig, SimFleet
 from sitetwin.twin.materials import materials_of
 from sitetwin.twin.orchestrator import TwinOptions
 from sitetwin.twin.resume import fleet_snapshot
-from sitetwin.twin.state import TwinState
+from sitetwin.twin.state import TaskStatus, TwinState
 
-__all__ = ["Cooperative", "make_fleet"]
+__all__ = ["Cooperative", "make_fleet", "vda5050_identity"]
 
 
 class Cooperative:
@@ -89,21 +91,66 @@ def _sim(
     )
 
 
-def _vda5050(config: SiteConfig) -> RobotAdapter:
-    """The MQTT / VDA 5050 adapter (``sitetwin.fleet.vda5050.make_adapter``), if installed."""
-    try:
-        module: Any = importlib.import_module("sitetwin.fleet.vda5050")
-    except ImportError:
-        module = None
-    make = getattr(module, "make_adapter", None)
-    if make is None:
-        raise InvalidValueError(
-            "the VDA 5050 fleet adapter is not available in this installation", field="fleet"
-        )
-    if not config.fleet.broker:
+def vda5050_identity(
+    config: SiteConfig, saved: SiteConfig | None, log_began: datetime | None
+) -> SiteConfig:
+    """Fix a VDA 5050 site's clock and order ids for its whole life.
+
+    A new site starts its clock now (or at the given epoch, to share a clock with simulated
+    vehicles) and gets a fresh order namespace (vehicles drop orders
+    whose ids they have seen, so a new log must not reuse ``T1#1``); a resumed site keeps
+    the clock of its log and the namespace it was first given (kept in the registry).
+    """
+    if config.fleet.kind != "vda5050":
+        return config
+    old = saved.fleet if saved is not None else None
+    if log_began is not None:
+        epoch = log_began.timestamp() if old is None or old.epoch is None else old.epoch
+        namespace = (old.order_namespace if old is not None else None) or f"{config.id}:"
+    else:
+        epoch = config.fleet.epoch if config.fleet.epoch is not None else time.time()
+        namespace = f"{config.id}.{secrets.token_hex(3)}:"
+    fleet = config.fleet.model_copy(update={"epoch": epoch, "order_namespace": namespace})
+    return config.model_copy(update={"fleet": fleet})
+
+
+def _vda5050(
+    config: SiteConfig, state: TwinState, project: Project | None, options: TwinOptions
+) -> RobotAdapter:
+    """The MQTT / VDA 5050 adapter (``sitetwin.fleet.vda5050``) for the site's vehicles."""
+    from sitetwin.fleet.vda5050 import BrokerSettings, VdaSettings, load_fleet_file, make_adapter
+    from sitetwin.fleet.vda5050.fleetfile import FleetFile
+
+    f = config.fleet
+    if not f.broker:
         raise InvalidValueError("a VDA 5050 fleet needs --broker mqtt://HOST:PORT", field="broker")
-    adapter: RobotAdapter = make(config.fleet)
-    return adapter
+    if f.speed is None:
+        raise InvalidValueError("real robots cannot run at maximum speed", field="speed")
+    base = state.project or project
+    if base is None:
+        raise InvalidValueError(
+            f"site {config.id!r} has no log yet: give a project", field="project"
+        )
+    settings = VdaSettings(
+        broker=BrokerSettings.from_url(
+            f.broker,
+            username=os.environ.get("SITETWIN_MQTT_USERNAME"),
+            password=os.environ.get("SITETWIN_MQTT_PASSWORD"),
+        ),
+        fleet=load_fleet_file(f.fleet_file) if f.fleet_file else FleetFile(),
+        speed=f.speed,
+        epoch=f.epoch,
+        order_namespace=f.order_namespace or f"{config.id}:",
+    )
+    resumed = state.project is not None
+    # Orders under way are followed, not sent again; the site re-sends the merely dispatched.
+    running = [
+        t.order
+        for t in state.tasks.values()
+        if t.order is not None and t.status is TaskStatus.ONGOING
+    ]
+    materials = [] if resumed else [m.id for m in materials_of(base, options.delivery_capabilities)]
+    return make_adapter(settings, project=base, materials=materials, running=running)
 
 
 def make_fleet(
@@ -113,4 +160,4 @@ def make_fleet(
     if config.fleet.kind == "sim":
         sim = _sim(config, state, project, options)
         return Cooperative(sim), sim
-    return Cooperative(_vda5050(config)), None
+    return Cooperative(_vda5050(config, state, project, options)), None

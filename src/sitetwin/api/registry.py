@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from datetime import UTC, datetime
 from typing import Annotated, Literal
+from urllib.parse import urlsplit, urlunsplit
 
 import sqlalchemy as sa
 from pydantic import BaseModel, ConfigDict, Field, field_validator
@@ -15,7 +16,7 @@ from sitetwin.api import tables
 from sitetwin.fleet.scenario import Scenario
 from sitetwin.twin.store import check_site_id
 
-__all__ = ["BimConfig", "FleetConfig", "SiteConfig", "SiteRegistry"]
+__all__ = ["BimConfig", "FleetConfig", "SiteConfig", "SiteRegistry", "without_secrets"]
 
 
 class _Frozen(BaseModel):
@@ -36,6 +37,12 @@ class FleetConfig(_Frozen):
     """Scripted disruptions and operator actions (sim)."""
     broker: str | None = None
     """``mqtt://host:port`` of the VDA 5050 broker."""
+    fleet_file: str | None = None
+    """VDA 5050: which vehicle each robot is (``sitetwin.fleet.vda5050.fleetfile``)."""
+    epoch: float | None = None
+    """VDA 5050: Unix time of site hour 0, fixed when the site is first opened."""
+    order_namespace: str | None = None
+    """VDA 5050: prefix of the site's order ids, fixed when the site is first opened."""
 
 
 class BimConfig(_Frozen):
@@ -57,12 +64,27 @@ class SiteConfig(_Frozen):
         return value
 
 
+def without_secrets(config: SiteConfig) -> SiteConfig:
+    """The config as it may be stored: no broker password (give it again, or set
+    ``SITETWIN_MQTT_PASSWORD``, when the site is opened after a restart)."""
+    broker = config.fleet.broker
+    if not broker:
+        return config
+    parts = urlsplit(broker)
+    if parts.password is None:
+        return config
+    netloc = f"{parts.username}@{parts.hostname}" if parts.username else str(parts.hostname)
+    netloc += f":{parts.port}" if parts.port else ""
+    fleet = config.fleet.model_copy(update={"broker": urlunsplit(parts._replace(netloc=netloc))})
+    return config.model_copy(update={"fleet": fleet})
+
+
 class SiteRegistry:
     def __init__(self, engine: Engine) -> None:
         self.engine = engine
 
     def save(self, config: SiteConfig) -> None:
-        text = config.model_dump_json()
+        text = without_secrets(config).model_dump_json()
         now = datetime.now(UTC)
         with self.engine.begin() as conn:
             done = conn.execute(
@@ -74,6 +96,12 @@ class SiteRegistry:
                 conn.execute(
                     sa.insert(tables.sites).values(id=config.id, config=text, updated_at=now)
                 )
+
+    def get(self, site: str) -> SiteConfig | None:
+        query = sa.select(tables.sites.c.config).where(tables.sites.c.id == site)
+        with tables.read(self.engine) as conn:
+            text = conn.execute(query).scalar_one_or_none()
+        return SiteConfig.model_validate_json(str(text)) if text is not None else None
 
     def all(self) -> list[SiteConfig]:
         query = sa.select(tables.sites.c.config).order_by(tables.sites.c.id)

@@ -20,7 +20,7 @@ import sqlalchemy as sa
 from sitetwin.api import tables
 from sitetwin.api.auth import TokenStore
 from sitetwin.api.feed import Feed
-from sitetwin.api.fleets import make_fleet
+from sitetwin.api.fleets import make_fleet, vda5050_identity
 from sitetwin.api.registry import BimConfig, SiteConfig, SiteRegistry
 from sitetwin.domain.models import Project
 from sitetwin.errors import InputError, InvalidValueError, SiteTwinError
@@ -139,7 +139,10 @@ class Runtime:
         async with self._open_lock:
             if config.id in self.handles:
                 raise SiteExistsError(f"site {config.id!r} is open already", field="id")
-            state = fold(self.store.events(config.id))
+            events = self.store.events(config.id)
+            state = fold(events)
+            began = events[0].wall_time if events else None
+            config = vda5050_identity(config, self.registry.get(config.id), began)
             if state.project is None and project is None:
                 raise InvalidValueError(
                     f"site {config.id!r} has no log yet: give a project", field="project"

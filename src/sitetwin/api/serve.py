@@ -39,6 +39,8 @@ def site_config(
     seed: int = 0,
     scenario: Path | None = None,
     broker: str | None = None,
+    fleet_file: Path | None = None,
+    epoch: float | None = None,
     bim_model: Path | None = None,
     bim_links: Path | None = None,
     duplicate_rate: float = 0.0,
@@ -55,6 +57,8 @@ def site_config(
                     "seed": seed,
                     "scenario": load_scenario(scenario) if scenario else Scenario(),
                     "broker": broker,
+                    "fleet_file": str(fleet_file.resolve()) if fleet_file else None,
+                    "epoch": epoch,
                     "duplicate_rate": duplicate_rate,
                     "late_rate": late_rate,
                 }
