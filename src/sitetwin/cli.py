@@ -303,6 +303,11 @@ def serve_cmd(
     )
     options = TwinOptions(solve=_options(time_limit, workers, 0, False, 1.0))
     runtime = Runtime(db, options=options, boot=[(config, load_site_project(project))])
+    try:
+        runtime.preflight()
+    except SiteTwinError:
+        runtime.store.close()
+        raise
     run_server(runtime, host, port)
 
 

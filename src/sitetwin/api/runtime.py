@@ -24,8 +24,11 @@ from sitetwin.api.fleets import make_fleet, vda5050_identity
 from sitetwin.api.registry import BimConfig, SiteConfig, SiteRegistry
 from sitetwin.domain.models import Project
 from sitetwin.errors import InputError, InvalidValueError, SiteTwinError
+from sitetwin.fleet.scenario import check_scenario
 from sitetwin.fleet.sim import SimFleet
 from sitetwin.twin.errors import UnknownSiteError
+from sitetwin.twin.events import ProjectLoaded
+from sitetwin.twin.materials import materials_of
 from sitetwin.twin.orchestrator import RunSummary, Site, TwinOptions, TwinService
 from sitetwin.twin.run import schedule_operator
 from sitetwin.twin.state import fold
@@ -126,6 +129,26 @@ class Runtime:
         for config, project in boot.values():
             await self.open(config, project)
         self.started = True
+
+    def preflight(self) -> None:
+        """Refuse boot sites that cannot open (no project and no log, a scenario naming ids
+        the project lacks) before a server starts, with the usual one-line typed error."""
+        for config, project in self.boot:
+            first = self.store.events(config.id, limit=1)
+            loaded = first[0].data if first and isinstance(first[0].data, ProjectLoaded) else None
+            if loaded is None and project is None:
+                raise InvalidValueError(
+                    f"site {config.id!r} has no log in {self.store.safe_url}: give a project",
+                    field="project",
+                )
+            base = loaded.project if loaded is not None else project
+            assert base is not None
+            materials = (
+                [m.id for m in loaded.materials]
+                if loaded is not None
+                else [m.id for m in materials_of(base, self.options.delivery_capabilities)]
+            )
+            check_scenario(config.fleet.scenario, base, materials)
 
     async def _open_logged(self, config: SiteConfig, project: Project | None) -> None:
         try:
