@@ -477,24 +477,7 @@ class _Fold:
         return self._with(tasks=tasks, robots=robots)
 
     def _task_cancelled(self, d: TaskCancelled) -> TwinState:
-        t = self._current(d.task, d.order_id)
-        if t is None or t.status is TaskStatus.COMPLETED:
-            return self.s
-        robots = dict(self.s.robots)
-        self._release(robots, self.s.robots, d.task)
-        tasks = self._task(
-            d.task,
-            status=TaskStatus.CANCELLED,
-            order=None,
-            started_hours=None,
-            started_revision=None,
-            progress=0.0,
-            progress_hours=None,
-            failure=d.reason or "cancelled",
-        )
-        return self._with(
-            tasks=tasks, robots=robots, elements=self._element(d.task, ElementStatus.UNBUILT)
-        )
+        return self._task_stopped(d.task, d.order_id, TaskStatus.CANCELLED, d.reason or "cancelled")
 
     def _task_started(self, d: TaskStarted) -> TwinState:
         t = self._current(d.task, d.order_id)
@@ -562,23 +545,27 @@ class _Fold:
         )
 
     def _task_failed(self, d: TaskFailed) -> TwinState:
-        t = self._current(d.task, d.order_id)
+        return self._task_stopped(d.task, d.order_id, TaskStatus.FAILED, d.reason or "failed")
+
+    def _task_stopped(self, task: str, order_id: str, status: TaskStatus, why: str) -> TwinState:
+        """A cancelled or failed task: its robots are free and it must be done again."""
+        t = self._current(task, order_id)
         if t is None or t.status is TaskStatus.COMPLETED:
             return self.s
         robots = dict(self.s.robots)
-        self._release(robots, self.s.robots, d.task)
+        self._release(robots, self.s.robots, task)
         tasks = self._task(
-            d.task,
-            status=TaskStatus.FAILED,
+            task,
+            status=status,
             order=None,
             started_hours=None,
             started_revision=None,
             progress=0.0,
             progress_hours=None,
-            failure=d.reason or "failed",
+            failure=why,
         )
         return self._with(
-            tasks=tasks, robots=robots, elements=self._element(d.task, ElementStatus.UNBUILT)
+            tasks=tasks, robots=robots, elements=self._element(task, ElementStatus.UNBUILT)
         )
 
     # -- robots and materials ---------------------------------------------------------------
