@@ -24,7 +24,7 @@ from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
 from sitetwin.errors import SiteTwinError
 from sitetwin.fleet.vda5050.cli import robot_emulator_cmd
-from sitetwin.nl.cli import nl_command
+from sitetwin.nl.cli import nl_app
 from sitetwin.plan.check import check as check_plan
 from sitetwin.plan.gantt import svg_gantt, text_gantt
 from sitetwin.solver import Result, SolveOptions, Status, Weights, solve
@@ -43,7 +43,7 @@ app = typer.Typer(
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
 app.add_typer(bench_app, name="bench")
-app.command("nl")(nl_command)
+app.add_typer(nl_app, name="nl")
 app.add_typer(ifc_app, name="ifc")
 app.command("robot-emulator")(robot_emulator_cmd)
 

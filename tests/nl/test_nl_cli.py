@@ -1,4 +1,4 @@
-"""``sitetwin nl``: readable diffs, JSON, --apply, JSONL batches, and one-line errors."""
+"""``sitetwin nl parse``: readable diffs, JSON, --apply, JSONL batches, and one-line errors."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ def clean_env(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def nl(*args: str | Path) -> Any:
-    return CliRunner().invoke(app, ["nl", *map(str, args)])
+    return CliRunner().invoke(app, ["nl", "parse", *map(str, args)])
 
 
 def test_shows_the_changes_as_a_diff_with_evidence() -> None:
@@ -53,17 +53,22 @@ def test_json_output() -> None:
     result = nl("R1-2 is down and drilling takes 2 hours", "--json")
     assert result.exit_code == 0
     data = json.loads(result.output)
-    assert data["changes"] == [
+    assert data["typed"] == [
         {"kind": "robot_down", "robot": "R1-2"},
         {"kind": "duration", "task": "T6", "hours": 2.0},
     ]
-    assert data["paper"] is None  # robot_down has no constraint type in the paper
+    # the paper's form: a robot down is its type's robot number change
+    assert data["changes"] == [
+        {"constraint_type": 4, "parameters": ["R1", -1]},
+        {"constraint_type": 2, "parameters": ["T6", 2]},
+    ]
     first = data["interpretation"][0]
     assert first["described"] == "robot R1-2 is down"
     assert data["text"][slice(*first["span"])] == first["text"]
     assert data["questions"] == [] and data["notes"] == []
-    paper = json.loads(nl("drilling takes 2 hours", "--json").output)["paper"]
-    assert paper == [{"constraint_type": 2, "parameters": ["T6", 2]}]
+    later = json.loads(nl("painting can't start before hour 3", "--json").output)
+    # no paper type for an absolute earliest start: ours, with its kind
+    assert later["changes"] == [{"kind": "earliest_start", "task": "T13", "hours": 3.0}]
 
 
 def test_apply_writes_the_new_project(tmp_path: Path) -> None:
@@ -115,7 +120,7 @@ def test_jsonl_batch(tmp_path: Path) -> None:
     assert result.exit_code == 0
     answers = [json.loads(line) for line in result.output.splitlines()]
     assert [a["id"] for a in answers] == ["a", None, 7]
-    assert answers[0]["paper"] == [{"constraint_type": 2, "parameters": ["T6", 2]}]
+    assert answers[0]["changes"] == [{"constraint_type": 2, "parameters": ["T6", 2]}]
     assert "in.jsonl:2" in answers[1]["error"]
     assert answers[2]["changes"] == []
 
@@ -132,7 +137,7 @@ def test_an_llm_backend_from_the_command_line() -> None:
         finally:
             del os.environ["OPENAI_API_KEY"]
     assert ok.exit_code == 0, ok.output
-    assert json.loads(ok.output)["changes"] == [{"kind": "start_shift", "task": "T2", "hours": 1.0}]
+    assert json.loads(ok.output)["changes"] == [{"constraint_type": 3, "parameters": ["T2", 1]}]
     assert llm.requests[0].body["model"] == "gpt-4.1"
 
 
@@ -141,7 +146,7 @@ def test_a_failing_service_is_exit_3() -> None:
     with FakeLLM(slow, slow) as llm:  # the SDK tries twice
         url = llm.openai_url
         result = CliRunner(env={"OPENAI_API_KEY": "k", "SITETWIN_LLM_TIMEOUT": "0.2"}).invoke(
-            app, ["nl", TEXT, "--backend", "openai", "--base-url", url]
+            app, ["nl", "parse", TEXT, "--backend", "openai", "--base-url", url]
         )
     assert result.exit_code == 3
     assert result.output.startswith("error: openai (http://127.0.0.1:")
@@ -151,7 +156,7 @@ def test_a_failing_service_is_exit_3() -> None:
 def test_a_real_process_exits_2_without_a_traceback() -> None:
     sitetwin = Path(sys.executable).parent / "sitetwin"
     proc = subprocess.run(
-        [str(sitetwin), "nl", "drilling takes 2 hours", "--backend", "anthropic"],
+        [str(sitetwin), "nl", "parse", "drilling takes 2 hours", "--backend", "anthropic"],
         capture_output=True,
         text=True,
         timeout=60,

@@ -1,7 +1,13 @@
 """Typed changes to a project, how to apply them, and the paper's JSON change format."""
 
 from sitetwin.changes.apply import apply, apply_one, describe
-from sitetwin.changes.paper_format import from_paper, load_changes, parse_changes, to_paper
+from sitetwin.changes.paper_format import (
+    from_paper,
+    load_changes,
+    paper_view,
+    parse_changes,
+    to_paper,
+)
 from sitetwin.changes.vocabulary import (
     AddConflict,
     AddDependency,
@@ -37,6 +43,7 @@ __all__ = [
     "describe",
     "from_paper",
     "load_changes",
+    "paper_view",
     "parse_changes",
     "to_paper",
 ]

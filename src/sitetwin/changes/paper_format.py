@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,13 +19,15 @@ from sitetwin.changes.vocabulary import (
     ChangeList,
     RemoveDependency,
     RobotCount,
+    RobotDown,
+    RobotUp,
     SetDuration,
     ShiftStart,
 )
 from sitetwin.domain.io import read_document
 from sitetwin.errors import ChangeError, FileFormatError, InputError
 
-__all__ = ["from_paper", "load_changes", "parse_changes", "to_paper"]
+__all__ = ["from_paper", "load_changes", "paper_view", "parse_changes", "to_paper"]
 
 
 def _number(value: Any, field: str) -> float:
@@ -112,28 +115,51 @@ def _simple(x: float) -> int | float:
     return int(x) if float(x).is_integer() else x
 
 
+def _paper_entry(c: Change, robot_type: Callable[[str], str] | None) -> dict[str, Any] | None:
+    """One change in the paper's form, or None when its five types cannot express it.
+
+    With ``robot_type`` (robot id -> its type), a robot going down or coming back is the
+    paper's robot number change of its type (-1 / +1).
+    """
+    match c:
+        case AddDependency() | RemoveDependency():
+            sign = "+" if isinstance(c, AddDependency) else "-"
+            return {"constraint_type": 1, "parameters": [c.task, c.successor, sign]}
+        case SetDuration():
+            return {"constraint_type": 2, "parameters": [c.task, _simple(c.hours)]}
+        case ShiftStart():
+            return {"constraint_type": 3, "parameters": [c.task, _simple(c.hours)]}
+        case RobotCount():
+            return {"constraint_type": 4, "parameters": [c.robot_type, c.delta]}
+        case AddConflict():
+            return {"constraint_type": 5, "parameters": list(c.tasks)}
+        case RobotDown() | RobotUp() if robot_type is not None:
+            delta = -1 if isinstance(c, RobotDown) else 1
+            return {"constraint_type": 4, "parameters": [robot_type(c.robot), delta]}
+        case _:
+            return None
+
+
 def to_paper(changes: list[Change]) -> dict[str, Any]:
     """The paper's JSON object; raises for changes the paper's five types cannot express."""
     out: list[dict[str, Any]] = []
     for i, c in enumerate(changes):
-        match c:
-            case AddDependency() | RemoveDependency():
-                sign = "+" if isinstance(c, AddDependency) else "-"
-                out.append({"constraint_type": 1, "parameters": [c.task, c.successor, sign]})
-            case SetDuration():
-                out.append({"constraint_type": 2, "parameters": [c.task, _simple(c.hours)]})
-            case ShiftStart():
-                out.append({"constraint_type": 3, "parameters": [c.task, _simple(c.hours)]})
-            case RobotCount():
-                out.append({"constraint_type": 4, "parameters": [c.robot_type, c.delta]})
-            case AddConflict():
-                out.append({"constraint_type": 5, "parameters": list(c.tasks)})
-            case _:
-                raise ChangeError(
-                    f"{c.kind!r} has no constraint type in the paper's format",
-                    field=f"changes[{i}]",
-                )
+        entry = _paper_entry(c, None)
+        if entry is None:
+            raise ChangeError(
+                f"{c.kind!r} has no constraint type in the paper's format", field=f"changes[{i}]"
+            )
+        out.append(entry)
     return {"changes": out}
+
+
+def paper_view(changes: list[Change], robot_type: Callable[[str], str]) -> list[dict[str, Any]]:
+    """Every change in the paper's form where it has one, else in ours (with ``kind``).
+
+    What a reader of the paper's output expects, without losing the kinds it lacks
+    (earliest start, deadline, conflict removal).
+    """
+    return [_paper_entry(c, robot_type) or c.model_dump(mode="json") for c in changes]
 
 
 def parse_changes(data: Any) -> list[Change]:

@@ -1,4 +1,4 @@
-"""``sitetwin nl "TEXT"``: what a site message changes, shown for confirmation, then applied.
+"""``sitetwin nl parse "TEXT"``: what a site message changes, shown for confirmation, applied.
 
 Exit codes: 0 read (and applied with ``--apply``), 1 not applied because questions are open,
 2 bad input (one line on stderr), 3 the model service failed (LLM backends).
@@ -15,18 +15,24 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from sitetwin.changes import apply, describe, to_paper
+from sitetwin.changes import apply, describe, paper_view
 from sitetwin.domain import Project, load_project, paper_case_study, save_project
-from sitetwin.errors import ChangeError, SiteTwinError
+from sitetwin.errors import SiteTwinError
 from sitetwin.nl import Backend, Interpretation, backend_names, make_backend
 from sitetwin.nl.llm.errors import LLMError
 
-__all__ = ["interpretation_json", "nl_command"]
+__all__ = ["interpretation_json", "nl_app", "parse_command"]
 
 EXIT_OK, EXIT_QUESTIONS, EXIT_BAD_INPUT, EXIT_SERVICE = 0, 1, 2, 3
 
 out = Console(highlight=False, soft_wrap=True)
 err = Console(stderr=True, highlight=False, soft_wrap=True)
+nl_app = typer.Typer(
+    help="Read site messages: the schedule changes they state.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
 
 
 def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
@@ -35,17 +41,14 @@ def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
 
 
 def interpretation_json(result: Interpretation, project: Project) -> dict[str, Any]:
-    """The machine-readable answer: our changes, the paper's form, evidence, questions."""
+    """The machine-readable answer: the changes in the paper's form (ours where it has no
+    type), our typed changes, the evidence for each, and the open questions."""
     changes = result.change_list
-    try:
-        paper: list[dict[str, Any]] | None = to_paper(changes)["changes"]
-    except ChangeError:
-        paper = None  # a kind the paper's five types cannot express
     return {
         "text": result.text,
         "backend": result.backend,
-        "changes": [c.model_dump(mode="json") for c in changes],
-        "paper": paper,
+        "changes": paper_view(changes, lambda robot: project.robot_by_id[robot].type),
+        "typed": [c.model_dump(mode="json") for c in changes],
         "interpretation": [
             {
                 "change": e.change.model_dump(mode="json"),
@@ -109,7 +112,8 @@ def _jsonl(reader: Backend, path: Path, project: Project) -> None:
         sys.stdout.write(json.dumps(answer) + "\n")
 
 
-def nl_command(
+@nl_app.command("parse")
+def parse_command(
     text: Annotated[str | None, typer.Argument(help="The site message to read.")] = None,
     project_file: Annotated[
         Path | None,
