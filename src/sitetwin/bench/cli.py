@@ -20,6 +20,7 @@ from rich.table import Table
 from sitetwin.bench.external.commands import fjsp_cmd, mspsp_cmd, psplib_cmd
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
+from sitetwin.bench.narratives.messages_cli import messages_cmd
 from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
 from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.bench.scale import scale_cmd
@@ -251,3 +252,5 @@ bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
 bench_app.command("twin")(twin_cmd)
 bench_app.command("ui")(ui_cmd)
+bench_app.command("messages")(messages_cmd)
+bench_app.command("nl", help="Alias of `bench narratives` (issue 4 names it so).")(narratives_cmd)
