@@ -1,5 +1,6 @@
 """``sitetwin demo``: the paper's case study on a served twin, simulated fleet at 60x, with
-scripted disruptions, in a fresh database; prints the URL and an operator token.
+scripted disruptions, in a fresh database; prints the dashboard's URL first (what a person
+opens), then the tokens to sign in with and the API's URLs.
 
 With the bim extra, ``examples/demo-building.ifc`` (copied next to the database) is the
 site's model and its elements are linked to the tasks through ``examples/demo-mapping.yaml``.
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import shutil
+import socket
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,7 +23,7 @@ from sitetwin.api.serve import run_server, site_config
 from sitetwin.domain import load_project, paper_case_study
 from sitetwin.domain.models import Project
 
-__all__ = ["DemoFiles", "demo_files", "run_demo"]
+__all__ = ["DemoFiles", "banner", "demo_files", "free_port", "run_demo"]
 
 SITE = "demo"
 PROJECT = "paper-case-study.yaml"
@@ -78,6 +80,33 @@ def demo_files(workdir: Path, speed: float | None = 60.0) -> DemoFiles:
     return DemoFiles(load_project(examples / PROJECT), config, what)
 
 
+def banner(base: str, operator: str, viewer: str, described: str, speed: float | None) -> list[str]:
+    """What the demo prints once it listens: the browser's URL first, then how to sign in."""
+    ui = f"{base}/ui/sites/{SITE}"
+    pace = f"at {speed:g}x" if speed else "at maximum speed"
+    return [
+        f"sitetwin demo: {described}; simulated fleet {pace}",
+        "",
+        f"  Open the dashboard in a browser:  {ui}",
+        f"  It asks for a token first; the sign-in page is  {base}/ui/?next=/ui/sites/{SITE}",
+        "  Paste one of these there (operator: command box and disruptions; viewer: watch):",
+        f"    operator token  {operator}",
+        f"    viewer token    {viewer}",
+        "",
+        f"  API       {base}/api/sites/{SITE}   (docs {base}/docs)",
+        f'  try  curl -H "Authorization: Bearer {operator}" {base}/api/sites/{SITE}/tasks',
+        f"  live curl -N '{base}/api/sites/{SITE}/stream?since=0&access_token={viewer}'",
+        "Ctrl-C stops it.",
+    ]
+
+
+def free_port(host: str) -> int:
+    """A port nobody listens on now, so ``--port 0`` still prints a URL that works."""
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+        s.bind((host, 0))
+        return int(s.getsockname()[1])
+
+
 def run_demo(
     host: str = "127.0.0.1",
     port: int = 8000,
@@ -93,18 +122,13 @@ def run_demo(
         runtime = Runtime(url, boot=[(files.config, files.project)])
         operator = runtime.tokens.create(Role.OPERATOR, "demo operator").token
         viewer = runtime.tokens.create(Role.VIEWER, "demo viewer").token
-        base = f"http://{host}:{port}"
+        port = port or free_port(host)
+        shown = f"[{host}]" if ":" in host else host
+        base = f"http://{'127.0.0.1' if host == '0.0.0.0' else shown}:{port}"
 
         def ready() -> None:
-            pace = f"at {speed:g}x" if speed else "at maximum speed"
-            say(f"sitetwin demo: {files.described}; simulated fleet {pace}")
-            say(f"  site      {base}/api/sites/{SITE}")
-            say(f"  API docs  {base}/docs")
-            say(f"  operator token  {operator}")
-            say(f"  viewer token    {viewer}")
-            say(f'  try  curl -H "Authorization: Bearer {operator}" {base}/api/sites/{SITE}/tasks')
-            say(f"  live curl -N '{base}/api/sites/{SITE}/stream?since=0&access_token={viewer}'")
-            say("Ctrl-C stops it.")
+            for line in banner(base, operator, viewer, files.described, speed):
+                say(line)
 
         run_server(runtime, host, port, on_ready=ready, log_level="warning")
     finally:
