@@ -30,6 +30,8 @@ class Problem:
     """A known optimum or best known value to report the gap to (external sets)."""
     feasible: bool = True
     """Known to have a plan: an ``infeasible`` answer is then a solver bug."""
+    source: str | None = None
+    """The file the problem was loaded from, for a solver with its own reader."""
 
 
 Builder = Callable[[SolveOptions], Problem]

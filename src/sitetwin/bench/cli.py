@@ -21,10 +21,18 @@ from sitetwin.bench.external.commands import fjsp_cmd, mspsp_cmd, psplib_cmd
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
 from sitetwin.bench.narratives.messages_cli import messages_cmd
+from sitetwin.bench.options import (
+    Executor,
+    ExecutorOpt,
+    RayAddressOpt,
+    check_address,
+    executor_argv,
+    executor_settings,
+)
 from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
 from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.bench.scale import scale_cmd
-from sitetwin.bench.solvers import SOLVERS
+from sitetwin.bench.solvers import MEASURES, SOLVERS
 from sitetwin.bench.stats import summarize
 from sitetwin.bench.twin import twin_cmd
 from sitetwin.bench.ui import ui_cmd
@@ -59,7 +67,7 @@ def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
 def _solver(name: str, option: str) -> Solver:
     if name not in SOLVERS:
         _fail(f"{option}: unknown solver {name!r} (choose from {', '.join(SOLVERS)})")
-    return Solver(name, SOLVERS[name])
+    return Solver(name, SOLVERS[name], measures=MEASURES.get(name, "objective"))
 
 
 def _print_summary(outcome: Outcome) -> None:
@@ -115,14 +123,18 @@ def paper_cmd(
     time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 20.0,
     solver: Annotated[str, typer.Option(help="The solver measured.")] = "pooled",
     compare: Annotated[
-        str | None, typer.Option(help="Also solve every instance with this solver (bigm).")
+        str | None,
+        typer.Option(help="Also solve every instance with this solver (bigm, pyjobshop)."),
     ] = None,
     save_plans: Annotated[
         bool, typer.Option("--save-plans", help="Keep every plan under OUT/plans/.")
     ] = False,
+    executor: ExecutorOpt = Executor.process,
+    ray_address: RayAddressOpt = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
     """The paper's scenario families (original, window, conflict, replan), seeded."""
+    check_address(executor, ray_address)
     main = _solver(solver, "--solver")
     other = _solver(compare, "--compare") if compare is not None else None
     if other is not None and other.name == main.name:
@@ -133,12 +145,21 @@ def paper_cmd(
         _fail(f"--time-limit: {e.errors()[0]['msg']}")
     families = FAMILIES if family is Family.all else (family.value,)
     cases = paper_cases(families, n, seed)
-    config = RunConfig(options=options, main=main, other=other, jobs=jobs, keep_plans=save_plans)
+    config = RunConfig(
+        options=options,
+        main=main,
+        other=other,
+        jobs=jobs,
+        keep_plans=save_plans,
+        executor=executor.value,
+        ray_address=ray_address,
+    )
     argv = ["sitetwin", "bench", "paper", "--family", family.value, "--n", str(n)]
     argv += ["--seed", str(seed), "--jobs", str(jobs), "--workers", str(workers)]
     argv += ["--time-limit", f"{time_limit:g}", "--out", str(out_dir)]
     argv += ["--solver", solver] if solver != "pooled" else []
     argv += ["--compare", compare] if compare else []
+    argv += executor_argv(executor, ray_address)
     info = ReportInfo(
         title="The paper's scenario families",
         command=shlex.join(argv),
@@ -152,10 +173,14 @@ def paper_cmd(
             "CP-SAT workers per solve": workers,
             "time limit (s)": time_limit,
             "jobs": jobs,
+            **executor_settings(executor, ray_address),
         },
         references=PAPER_RESULTS,
     )
-    outcome = run_cases(cases, config, console=err, description=f"paper {family.value}")
+    try:
+        outcome = run_cases(cases, config, console=err, description=f"paper {family.value}")
+    except ConnectionError as e:
+        _fail(str(e))
     _finish(outcome, out_dir, info, as_json)
 
 

@@ -9,19 +9,18 @@ Running out of time is not a failure: it shows up as a status other than ``optim
 
 from __future__ import annotations
 
-import multiprocessing
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from sitetwin.bench.cases import Case, Problem
+from sitetwin.bench.executors import run_in_processes
 from sitetwin.bench.records import Artifacts, Figures, Record
-from sitetwin.bench.solvers import SolveFn, pooled
+from sitetwin.bench.solvers import Measure, SolveFn, SourceSolveFn, pooled
 from sitetwin.domain.models import Plan
 from sitetwin.plan.check import check
 from sitetwin.solver import SolveOptions
@@ -47,6 +46,10 @@ class Solver:
 
     name: str
     fn: SolveFn
+    measures: Measure = "objective"
+    """Solvers measuring different things are compared on makespan (see ``_compare``)."""
+    from_source: SourceSolveFn | None = None
+    """Solve from the problem's ``source`` file instead (a solver with its own reader)."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +63,10 @@ class RunConfig:
     """Worker processes; 1 solves in this process."""
     keep_plans: bool = False
     """Return every instance's problem and plans (failed ones always come back with them)."""
+    executor: Literal["process", "ray"] = "process"
+    """``process``: ``jobs`` worker processes here; ``ray``: ``jobs`` Ray tasks at a time."""
+    ray_address: str | None = None
+    """The Ray cluster to connect to (None: start a local one for the run)."""
 
 
 @dataclass(frozen=True)
@@ -88,9 +95,17 @@ class _Solved:
 def _solve(solver: Solver, problem: Problem, config: RunConfig) -> _Solved:
     """Run and check one solver; the failures it causes, named after the solver."""
     try:
-        result = solver.fn(
-            problem.project, config.options, previous=problem.previous, at_hours=problem.at_hours
-        )
+        if solver.from_source is not None:
+            if problem.source is None:
+                raise ValueError("this solver reads the instance file, and the problem has none")
+            result = solver.from_source(problem.source, problem.project, config.options)
+        else:
+            result = solver.fn(
+                problem.project,
+                config.options,
+                previous=problem.previous,
+                at_hours=problem.at_hours,
+            )
     except Exception as e:
         return _Solved(None, None, [f"{solver.name}: raised {type(e).__name__}: {e}"])
     try:
@@ -112,21 +127,54 @@ def _close(a: float, b: float) -> bool:
     return abs(a - b) <= REL_TOL * max(1.0, abs(a), abs(b))
 
 
-def _contradictions(a: Figures, b: Figures) -> list[str]:
+@dataclass(frozen=True)
+class _Side:
+    """One solver's figures on the compared scale; ``proven`` only if the scale is its own."""
+
+    name: str
+    value: float | None
+    bound: float | None
+    proven: bool
+
+
+def _side(fig: Figures, solver: Solver, on: Measure) -> _Side:
+    if on == "objective":
+        return _Side(fig.solver, fig.objective, fig.bound, fig.optimal)
+    own = solver.measures == "makespan"
+    return _Side(fig.solver, fig.makespan, fig.bound if own else None, own and fig.optimal)
+
+
+def _contradictions(a: _Side, b: _Side, on: Measure) -> list[str]:
     """Two solvers of one problem disagree: different optima, or a plan below a proven bound."""
-    if a.optimal and b.optimal and a.objective is not None and b.objective is not None:
-        if not _close(a.objective, b.objective):
-            return [
-                f"optimal objectives differ: {a.solver} {a.objective} vs {b.solver} {b.objective}"
-            ]
+    if a.proven and b.proven and a.value is not None and b.value is not None:
+        if not _close(a.value, b.value):
+            return [f"optimal {on}s differ: {a.name} {a.value} vs {b.name} {b.value}"]
         return []
     out = []
     for x, y in ((a, b), (b, a)):
-        if x.objective is None or y.bound is None:
+        if x.value is None or y.bound is None:
             continue
-        if x.objective < y.bound and not _close(x.objective, y.bound):
-            out.append(f"{x.solver} objective {x.objective} is below {y.solver}'s bound {y.bound}")
+        if x.value < y.bound and not _close(x.value, y.bound):
+            out.append(f"{x.name} {on} {x.value} is below {y.name}'s bound {y.bound}")
     return out
+
+
+def _compare(
+    main: Figures, other: Figures, config: RunConfig
+) -> tuple[Measure, bool | None, list[str]]:
+    """The scale compared on, whether both optimal agree on it, and contradictions.
+
+    Solvers with the same measure compare objectives. Otherwise (ours with the paper's
+    weighted objective against PyJobShop's makespan) they compare makespans: both optimal
+    and equal agree; a plan below the other's proven makespan bound is a contradiction.
+    """
+    assert config.other is not None
+    on: Measure = "objective" if config.main.measures == config.other.measures else "makespan"
+    a, b = _side(main, config.main, on), _side(other, config.other, on)
+    agree = None
+    if main.optimal and other.optimal and a.value is not None:
+        agree = b.value is not None and _close(a.value, b.value)
+    return on, agree, _contradictions(a, b, on)
 
 
 def run_case(case: Case, config: RunConfig) -> Record:
@@ -143,13 +191,12 @@ def run_case(case: Case, config: RunConfig) -> Record:
     main = solved[0].figures
     other = solved[1].figures if len(solved) > 1 else None
     failures = [msg for s in solved for msg in s.failures]
-    ratio = agree = None
+    ratio = agree = on = None
     if main is not None and other is not None:
-        failures += _contradictions(main, other)
+        on, agree, contradictions = _compare(main, other, config)
+        failures += contradictions
         if main.wall_s > 0:
             ratio = other.wall_s / main.wall_s
-        if main.optimal and other.optimal and main.objective is not None:
-            agree = other.objective is not None and _close(main.objective, other.objective)
     known = problem.known_objective
     gap_to_known = None
     if known is not None and main is not None and main.objective is not None:
@@ -163,6 +210,7 @@ def run_case(case: Case, config: RunConfig) -> Record:
         other=other,
         time_ratio=ratio,
         objectives_agree=agree,
+        compared_on=on,
         known_objective=known,
         gap_to_known=gap_to_known,
         failures=failures,
@@ -225,19 +273,13 @@ def run_cases(
                     highlight=False,
                 )
 
-        if config.jobs <= 1:
+        if config.executor == "ray":
+            from sitetwin.bench.executors import run_on_ray
+
+            run_on_ray(cases, config, run_case, done)
+        elif config.jobs <= 1:
             for i, case in enumerate(cases):
                 done(i, run_case(case, config))
         else:
-            spawn = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=config.jobs, mp_context=spawn) as pool:
-                futures: dict[Future[Record], int] = {
-                    pool.submit(run_case, case, config): i for i, case in enumerate(cases)
-                }
-                try:
-                    for future in as_completed(futures):
-                        done(futures[future], future.result())
-                except BaseException:
-                    pool.shutdown(wait=False, cancel_futures=True)
-                    raise
+            run_in_processes(cases, config, run_case, done)
     return Outcome([r for r in records if r is not None], time.monotonic() - clock)

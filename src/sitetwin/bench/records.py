@@ -76,6 +76,8 @@ class Record(BaseModel):
     """other.wall_s / main.wall_s: how many times faster the main solver was."""
     objectives_agree: bool | None = None
     """Both optimal and equal objectives (None unless both proved optimality)."""
+    compared_on: str | None = None
+    """``objective``, or ``makespan`` when the two solvers minimise different things."""
     known_objective: float | None = None
     gap_to_known: float | None = None
     failures: list[str] = []
@@ -97,6 +99,7 @@ class Record(BaseModel):
         row |= {
             "time_ratio": self.time_ratio,
             "objectives_agree": self.objectives_agree,
+            "compared_on": self.compared_on,
             "known_objective": self.known_objective,
             "gap_to_known": self.gap_to_known,
             "failures": self.failures,

@@ -1,4 +1,8 @@
-"""A bench's reports in ``--out``: ``report.json``, ``report.md``, ``times.svg``, plans.
+"""A bench's reports in ``--out``: ``report.json``, ``report.md``, plots, plans.
+
+Plots: ``times.svg`` always; ``gaps.svg`` where a gap means something (to the known value
+of an external set, or to the solver's own bound at scale); ``compare.svg`` (time against
+time per instance) when a second solver ran.
 
 ``report.json`` holds one flat record per instance plus the per-family summary, the
 command line and the machine; ``report.md`` lays the summary out like the paper's results
@@ -12,15 +16,23 @@ import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from sitetwin.bench.harness import Outcome
 from sitetwin.bench.records import Artifacts, Record
 from sitetwin.bench.stats import FamilySummary, SolverSummary, summarize
-from sitetwin.bench.svg import COLORS, Point, Series, time_plot
+from sitetwin.bench.svg import COLORS, GapMark, Pair, Point, Series, gap_plot, ratio_plot, time_plot
 from sitetwin.domain.io import dump_project
 
-__all__ = ["Reference", "ReportInfo", "markdown", "plot", "write_reports"]
+__all__ = [
+    "Reference",
+    "ReportInfo",
+    "compare_plot",
+    "gaps_plot",
+    "markdown",
+    "plot",
+    "write_reports",
+]
 
 SHOWN_FAILURES = 20
 
@@ -48,6 +60,8 @@ class ReportInfo:
     settings: Mapping[str, Any]
     references: Mapping[str, Reference] = field(default_factory=dict)
     reference_name: str = "paper"
+    gaps: Literal["known", "bound"] | None = None
+    """Draw ``gaps.svg``: the gap to each instance's known value, or to its own bound."""
 
 
 def _s(seconds: float) -> str:
@@ -132,6 +146,8 @@ def _compare_table(summaries: Sequence[FamilySummary]) -> list[str]:
                 str(fam.n),
                 _s(a.time.mean),
                 _s(b.time.mean),
+                _s(a.time.total),
+                _s(b.time.total),
                 f"{fam.ratio_of_means or 0:.1f}x",
                 f"{fam.mean_time_ratio or 0:.1f}x",
                 f"{a.optimal}/{a.n}",
@@ -148,6 +164,8 @@ def _compare_table(summaries: Sequence[FamilySummary]) -> list[str]:
         "n",
         f"{a_name} mean (s)",
         f"{b_name} mean (s)",
+        f"{a_name} total (s)",
+        f"{b_name} total (s)",
         "ratio of means",
         "mean of ratios",
         f"{a_name} proven",
@@ -155,6 +173,19 @@ def _compare_table(summaries: Sequence[FamilySummary]) -> list[str]:
         "same optimum (both proven)",
     ]
     return ["", f"## {a_name} against {b_name}", "", *_table(header, rows)]
+
+
+def _makespan_note(records: Sequence[Record]) -> list[str]:
+    """Say so when the compared solvers minimise different things."""
+    if not any(r.compared_on == "makespan" for r in records):
+        return []
+    return [
+        "",
+        "The two solvers minimise different objectives (the second one makespan alone), so "
+        "they are compared on makespan: 'same optimum' counts instances where both proved "
+        "their own optimum and the makespans are equal; a plan below the other's proven "
+        "makespan bound would be a failure. Our solver's proof is for its own objective.",
+    ]
 
 
 def _failures(records: Sequence[Record]) -> list[str]:
@@ -201,6 +232,7 @@ def markdown(outcome: Outcome, info: ReportInfo) -> str:
         "",
         *_results_table(summaries, info),
         *_compare_table(summaries),
+        *_makespan_note(outcome.records),
         *_unproven(outcome.records),
         *_failures(outcome.records),
     ]
@@ -233,6 +265,34 @@ def plot(outcome: Outcome, info: ReportInfo) -> str:
     return time_plot(f"{info.title}: seconds per solve", groups, series, refs)
 
 
+def gaps_plot(outcome: Outcome, info: ReportInfo) -> str:
+    """``gaps.svg``: the main solver's gap per instance, sorted."""
+    marks = []
+    for r in outcome.records:
+        m = r.main
+        gap = r.gap_to_known if info.gaps == "known" else (m.gap if m else None)
+        if m is None or m.objective is None:
+            gap = None
+        marks.append(GapMark(r.name, r.family, gap, m is not None and m.optimal))
+    label = "gap to the known value" if info.gaps == "known" else "gap to the solver's bound"
+    return gap_plot(f"{info.title}: {label}", label, marks)
+
+
+def compare_plot(outcome: Outcome, info: ReportInfo) -> str | None:
+    """``compare.svg``: the second solver's time against the main solver's (None if none)."""
+    pairs = [
+        Pair(r.name, r.main.wall_s, r.other.wall_s, r.objectives_agree)
+        for r in outcome.records
+        if r.main is not None and r.other is not None
+    ]
+    if not pairs:
+        return None
+    first = next(r for r in outcome.records if r.main is not None and r.other is not None)
+    assert first.main is not None and first.other is not None
+    a, b = first.main.solver, first.other.solver
+    return ratio_plot(f"{info.title}: {b} against {a}, seconds per solve", a, b, pairs)
+
+
 def _json(outcome: Outcome, info: ReportInfo) -> dict[str, Any]:
     return {
         "title": info.title,
@@ -254,6 +314,12 @@ def write_reports(out: Path, outcome: Outcome, info: ReportInfo) -> list[Path]:
     written[0].write_text(json.dumps(_json(outcome, info), indent=1) + "\n", encoding="utf-8")
     written[1].write_text(markdown(outcome, info), encoding="utf-8")
     written[2].write_text(plot(outcome, info), encoding="utf-8")
+    if info.gaps is not None:
+        written.append(out / "gaps.svg")
+        written[-1].write_text(gaps_plot(outcome, info), encoding="utf-8")
+    if (compared := compare_plot(outcome, info)) is not None:
+        written.append(out / "compare.svg")
+        written[-1].write_text(compared, encoding="utf-8")
     kept = [r for r in outcome.records if r.artifacts is not None]
     if kept:
         written.append(out / "plans")

@@ -36,6 +36,14 @@ from rich.console import Console
 from sitetwin.bench.cases import Case, Problem
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
+from sitetwin.bench.options import (
+    Executor,
+    ExecutorOpt,
+    RayAddressOpt,
+    check_address,
+    executor_argv,
+    executor_settings,
+)
 from sitetwin.bench.records import Record
 from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.domain.catalogue import PAPER_GROUPS, copy_groups, paper_catalogue
@@ -274,9 +282,12 @@ def scale_cmd(
     seed: Annotated[int, typer.Option(min=0, help="Seed of the site generator.")] = 0,
     jobs: Annotated[int, typer.Option(min=1, help="Worker processes.")] = 1,
     workers: Annotated[int, typer.Option(min=1, help="CP-SAT workers per solve.")] = 2,
+    executor: ExecutorOpt = Executor.process,
+    ray_address: RayAddressOpt = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
 ) -> None:
     """Generated construction sites: first plan, objective and gap per time limit, memory."""
+    check_address(executor, ray_address)
     try:
         sizes = _pairs(_int_list(tasks, "--tasks"), _int_list(robots, "--robots"))
         site_fleet(min(m for _, m in sizes))
@@ -286,15 +297,29 @@ def scale_cmd(
     argv = ["sitetwin", "bench", "scale", "--tasks", tasks, "--robots", robots]
     argv += ["--limits", limits, "--seed", str(seed), "--jobs", str(jobs)]
     argv += ["--workers", str(workers), "--out", str(out_dir)]
+    argv += executor_argv(executor, ray_address)
     err = Console(stderr=True, highlight=False)
     records: list[Record] = []
     wall = 0.0
     for limit in limit_list:
         options = SolveOptions(time_limit_s=limit, workers=workers)
-        config = RunConfig(options=options, main=Solver("pooled", measured_pooled), jobs=jobs)
-        outcome = run_cases(
-            scale_cases(sizes, seed, limit), config, console=err, description=f"scale {limit:g} s"
+        config = RunConfig(
+            options=options,
+            main=Solver("pooled", measured_pooled),
+            jobs=jobs,
+            executor=executor.value,
+            ray_address=ray_address,
         )
+        try:
+            outcome = run_cases(
+                scale_cases(sizes, seed, limit),
+                config,
+                console=err,
+                description=f"scale {limit:g} s",
+            )
+        except ConnectionError as e:
+            err.print(f"error: {e}", markup=False, soft_wrap=True)
+            raise typer.Exit(2) from None
         records += outcome.records
         wall += outcome.wall_s
     merged = Outcome(records, wall)
@@ -309,7 +334,9 @@ def scale_cmd(
             "objective": "the paper's (C_m 1000, C_s 1, C_r 1), 1-minute time unit",
             "CP-SAT workers per solve": workers,
             "jobs": jobs,
+            **executor_settings(executor, ray_address),
         },
+        gaps="bound",
     )
     written = write_reports(out_dir, merged, info)
     append_scale(out_dir, records)

@@ -5,12 +5,15 @@ They are module-level functions so worker processes can receive them by referenc
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Literal, Protocol
 
 from sitetwin.domain.models import Plan, Project
 from sitetwin.solver import Result, SolveOptions, solve
 
-__all__ = ["SOLVERS", "SolveFn", "pooled", "solve_with"]
+__all__ = ["MEASURES", "SOLVERS", "Measure", "SolveFn", "SourceSolveFn", "pooled", "solve_with"]
+
+Measure = Literal["objective", "makespan"]
+"""What a solver's objective and bound are: the paper's weighted objective, or makespan."""
 
 
 class SolveFn(Protocol):
@@ -24,6 +27,12 @@ class SolveFn(Protocol):
         previous: Plan | None = None,
         at_hours: float | None = None,
     ) -> Result: ...
+
+
+class SourceSolveFn(Protocol):
+    """A solver with its own reader: the instance file, our project of it, options."""
+
+    def __call__(self, source: str, project: Project, options: SolveOptions) -> Result: ...
 
 
 def pooled(
@@ -50,7 +59,29 @@ def bigm(
     return solve_bigm(project, options, previous=previous, at_hours=at_hours)
 
 
-SOLVERS: dict[str, SolveFn] = {"pooled": pooled, "bigm": bigm}
+def pyjobshop(
+    project: Project,
+    options: SolveOptions | None = None,
+    *,
+    previous: Plan | None = None,
+    at_hours: float | None = None,
+) -> Result:
+    """PyJobShop's multi-mode model on its OR-Tools backend; minimises makespan only."""
+    from sitetwin.bench.pyjobshop_model import pyjobshop_solve
+
+    return pyjobshop_solve(project, options, previous=previous, at_hours=at_hours)
+
+
+def pyjobshop_rcpsp(source: str, project: Project, options: SolveOptions) -> Result:
+    """PyJobShop's own PSPLIB reader and RCPSP model."""
+    from sitetwin.bench.pyjobshop_model import pyjobshop_rcpsp as solve_file
+
+    return solve_file(source, project, options)
+
+
+SOLVERS: dict[str, SolveFn] = {"pooled": pooled, "bigm": bigm, "pyjobshop": pyjobshop}
+MEASURES: dict[str, Measure] = {"pyjobshop": "makespan"}
+"""Solvers whose objective is not the project's weighted one (default ``objective``)."""
 
 
 def solve_with(name: str) -> SolveFn:

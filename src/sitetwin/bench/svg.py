@@ -1,8 +1,12 @@
-"""A box-and-strip plot of solve times per family on a log axis, as plain SVG.
+"""Bench plots as plain SVG, no plotting library.
 
-No plotting library: boxes span the quartiles with the median marked, whiskers reach the
-minimum and maximum, every instance is a jittered dot (hollow red when not proven
-optimal), and reference values (the paper's mean and max) are black marks.
+``time_plot``: a box-and-strip plot of solve times per family on a log axis: boxes span
+the quartiles with the median marked, whiskers reach the minimum and maximum, every
+instance is a jittered dot (hollow red when not proven optimal), and reference values
+(the paper's mean and max) are black marks. ``gap_plot``: every instance's gap (to the
+known value, or to its own bound) sorted. ``ratio_plot``: one solver's time against
+another's per instance, with the diagonal. Every instance mark has ``class="instance"``
+and a ``<title>`` naming it.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
-__all__ = ["Point", "Series", "time_plot"]
+__all__ = ["GapMark", "Pair", "Point", "Series", "gap_plot", "ratio_plot", "time_plot"]
 
 COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd")
 FLOOR_S = 1e-3
@@ -152,5 +156,166 @@ def time_plot(
         f'<circle cx="{x + 4}" cy="{legend_y - 4}" r="3" fill="none" stroke="#d62728"/>'
         f'<text x="{x + 12}" y="{legend_y}">not proven optimal</text>'
     )
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+@dataclass(frozen=True)
+class GapMark:
+    """One instance of a gap plot; ``gap`` None means it has no plan (drawn as a cross)."""
+
+    name: str
+    group: str
+    gap: float | None
+    proven: bool
+
+
+@dataclass(frozen=True)
+class Pair:
+    """One instance of a ratio plot: each solver's seconds; ``agree`` None if not both proven."""
+
+    name: str
+    x_s: float
+    y_s: float
+    agree: bool | None
+
+
+def _header(width: int, height: int, title: str) -> list[str]:
+    return [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="11">',
+        f'<rect width="{width}" height="{height}" fill="#fff"/>',
+        f'<text x="70" y="22" font-size="14" font-weight="bold">{escape(title)}</text>',
+    ]
+
+
+def _step(span: float) -> float:
+    """A 1-2-5 tick step giving at most about six ticks over ``span``."""
+    raw = span / 6
+    base = 10.0 ** math.floor(math.log10(raw))
+    return float(next(m * base for m in (1, 2, 5, 10) if m * base >= raw))
+
+
+def _legend(parts: list[str], x: float, y: float, items: Sequence[tuple[str, str]]) -> None:
+    for label, style in items:
+        parts.append(
+            f'<circle cx="{x + 4}" cy="{y - 4}" r="4" {style}/>'
+            f'<text x="{x + 12}" y="{y}">{escape(label)}</text>'
+        )
+        x += 30 + 7 * len(label)
+
+
+def gap_plot(title: str, y_label: str, marks: Sequence[GapMark]) -> str:
+    """Instances sorted by gap (%), coloured by group; hollow red: not proven optimal."""
+    gaps = [100 * m.gap for m in marks if m.gap is not None]
+    lo = min(0.0, *gaps) if gaps else 0.0
+    hi = max(max(gaps, default=0.0), lo + 1.0)
+    step = _step(hi - lo)
+    lo, hi = math.floor(lo / step) * step, math.ceil(hi / step) * step
+    left, top, plot_h = 70, 40, 300
+    plot_w = max(300, min(3 * len(marks), 1200))
+    width, height = left + plot_w + 30, top + plot_h + 75
+
+    def y(pct: float) -> float:
+        return top + plot_h * (hi - pct) / (hi - lo)
+
+    parts = _header(width, height, title)
+    k = 0
+    while (v := lo + k * step) <= hi + 1e-9:
+        parts.append(
+            f'<line x1="{left}" y1="{y(v):.1f}" x2="{left + plot_w}" y2="{y(v):.1f}" '
+            f'stroke="#ddd"/><text x="{left - 6}" y="{y(v) + 4:.1f}" '
+            f'text-anchor="end">{v:g}%</text>'
+        )
+        k += 1
+    parts.append(
+        f'<line x1="{left}" y1="{top}" x2="{left}" y2="{top + plot_h}" stroke="#333"/>'
+        f'<line x1="{left}" y1="{y(0):.1f}" x2="{left + plot_w}" y2="{y(0):.1f}" stroke="#333"/>'
+        f'<text x="14" y="{top + plot_h / 2:.0f}" transform="rotate(-90 14 '
+        f'{top + plot_h / 2:.0f})" text-anchor="middle">{escape(y_label)}</text>'
+        f'<text x="{left + plot_w / 2:.0f}" y="{top + plot_h + 20}" text-anchor="middle">'
+        f"instances, sorted by gap ({len(marks)})</text>"
+    )
+    groups = list(dict.fromkeys(m.group for m in marks))
+    color = {g: COLORS[i % len(COLORS)] for i, g in enumerate(groups)}
+    ordered = sorted(marks, key=lambda m: (m.gap is None, m.gap or 0.0, m.name))
+    dx = plot_w / max(len(ordered), 1)
+    for i, m in enumerate(ordered):
+        cx = left + dx * (i + 0.5)
+        tip = f"<title>{escape(m.name)}: {'no plan' if m.gap is None else f'{m.gap:.2%}'}</title>"
+        if m.gap is None:
+            cy = top + 4
+            parts.append(
+                f'<path class="instance" d="M{cx - 3:.1f},{cy - 3} l6,6 m0,-6 l-6,6" '
+                f'stroke="#d62728" stroke-width="1.5">{tip}</path>'
+            )
+            continue
+        style = (
+            f'fill="{color[m.group]}" fill-opacity="0.7"'
+            if m.proven
+            else 'fill="none" stroke="#d62728" stroke-width="1.2"'
+        )
+        parts.append(
+            f'<circle class="instance" cx="{cx:.1f}" cy="{y(100 * m.gap):.1f}" r="2.5" {style}>'
+            f"{tip}</circle>"
+        )
+    items = [(g, f'fill="{color[g]}"') for g in groups]
+    items.append(("not proven optimal", 'fill="none" stroke="#d62728"'))
+    _legend(parts, left, top + plot_h + 50, items)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def ratio_plot(title: str, x_name: str, y_name: str, pairs: Sequence[Pair]) -> str:
+    """Seconds of ``y_name`` against ``x_name`` per instance (log-log), the diagonal y = x.
+
+    Marks above the diagonal are instances where ``x_name`` was faster. Filled: both proven
+    with the same value; hollow grey: not both proven; red: both proven, values differ.
+    """
+    times = [max(t, FLOOR_S) for p in pairs for t in (p.x_s, p.y_s)]
+    lo = math.floor(math.log10(min(times, default=FLOOR_S)))
+    hi = max(math.ceil(math.log10(max(times, default=1.0))), lo + 1)
+    left, top, side = 70, 40, 340
+    width, height = left + side + 40, top + side + 80
+
+    def pos(seconds: float) -> float:
+        return side * (math.log10(max(seconds, FLOOR_S)) - lo) / (hi - lo)
+
+    parts = _header(width, height, title)
+    for e in range(lo, hi + 1):
+        v = pos(10.0**e)
+        parts.append(
+            f'<line x1="{left + v:.1f}" y1="{top}" x2="{left + v:.1f}" y2="{top + side}" '
+            f'stroke="#ddd"/><line x1="{left}" y1="{top + side - v:.1f}" x2="{left + side}" '
+            f'y2="{top + side - v:.1f}" stroke="#ddd"/>'
+            f'<text x="{left + v:.1f}" y="{top + side + 14}" text-anchor="middle">'
+            f"{10.0**e:g}</text>"
+            f'<text x="{left - 6}" y="{top + side - v + 4:.1f}" text-anchor="end">'
+            f"{10.0**e:g}</text>"
+        )
+    parts.append(
+        f'<rect x="{left}" y="{top}" width="{side}" height="{side}" fill="none" stroke="#333"/>'
+        f'<line x1="{left}" y1="{top + side}" x2="{left + side}" y2="{top}" stroke="#000" '
+        f'stroke-dasharray="4 2"/>'
+        f'<text x="{left + side / 2:.0f}" y="{top + side + 32}" text-anchor="middle">'
+        f"{escape(x_name)} (s)</text>"
+        f'<text x="14" y="{top + side / 2:.0f}" transform="rotate(-90 14 {top + side / 2:.0f})" '
+        f'text-anchor="middle">{escape(y_name)} (s)</text>'
+    )
+    styles = {
+        True: f'fill="{COLORS[0]}" fill-opacity="0.6"',
+        None: 'fill="none" stroke="#888"',
+        False: 'fill="#d62728"',
+    }
+    for p in pairs:
+        tip = f"{p.name}: {p.x_s:.3f} s vs {p.y_s:.3f} s"
+        parts.append(
+            f'<circle class="instance" cx="{left + pos(p.x_s):.1f}" '
+            f'cy="{top + side - pos(p.y_s):.1f}" r="2.5" {styles[p.agree]}>'
+            f"<title>{escape(tip)}</title></circle>"
+        )
+    items = [("same optimum", styles[True]), ("not both proven", styles[None])]
+    items.append(("optima differ", styles[False]))
+    _legend(parts, left, top + side + 60, items)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

@@ -55,6 +55,7 @@ def build_external(kind: str, path: str, known: Known, _options: SolveOptions) -
     return Problem(
         project=_LOADERS[kind](Path(path)),
         known_objective=known.value,
+        source=path,
         meta={
             "known_proven": known.proven,
             "known_lower_bound": known.lower_bound,

@@ -29,8 +29,16 @@ from sitetwin.bench.external.data import benchmarks_root
 from sitetwin.bench.external.summary import KnownSummary, append_known
 from sitetwin.bench.harness import RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
+from sitetwin.bench.options import (
+    Executor,
+    ExecutorOpt,
+    RayAddressOpt,
+    check_address,
+    executor_argv,
+    executor_settings,
+)
 from sitetwin.bench.report import ReportInfo, write_reports
-from sitetwin.bench.solvers import pooled
+from sitetwin.bench.solvers import pooled, pyjobshop, pyjobshop_rcpsp
 from sitetwin.errors import InputError
 
 __all__ = ["fjsp_cmd", "mspsp_cmd", "psplib_cmd"]
@@ -52,6 +60,21 @@ SampleOpt = Annotated[
 ]
 SeedOpt = Annotated[int, typer.Option(min=0, help="Seed of --sample.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]
+MAIN = Solver("pooled", pooled, measures="makespan")
+"""The external sets minimise makespan alone: our objective is the makespan."""
+
+
+PYJOBSHOP_RCPSP = Solver("pyjobshop", pyjobshop, measures="makespan", from_source=pyjobshop_rcpsp)
+
+
+class Compare(StrEnum):
+    pyjobshop = "pyjobshop"
+
+
+CompareOpt = Annotated[
+    Compare | None,
+    typer.Option(help="Also solve every instance with PyJobShop's own RCPSP model."),
+]
 
 
 def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
@@ -90,14 +113,26 @@ def _run(
     time_limit: float,
     settings: dict[str, object],
     as_json: bool,
+    executor: Executor = Executor.process,
+    ray_address: str | None = None,
+    other: Solver | None = None,
 ) -> None:
     if not cases:
         _fail("no instances selected")
+    check_address(executor, ray_address)
     try:
         options = external_options(time_limit, workers)
     except ValueError as e:
         _fail(f"--time-limit: {e}")
-    config = RunConfig(options=options, main=Solver("pooled", pooled), jobs=jobs)
+    config = RunConfig(
+        options=options,
+        main=MAIN,
+        other=other,
+        jobs=jobs,
+        executor=executor.value,
+        ray_address=ray_address,
+    )
+    argv = argv + executor_argv(executor, ray_address)
     info = ReportInfo(
         title=title,
         command=shlex.join(argv),
@@ -109,10 +144,16 @@ def _run(
             "time limit (s)": time_limit,
             "jobs": jobs,
             "objective": "makespan only, one time unit = 1 h",
+            "compare": other.name if other else "none",
+            **executor_settings(executor, ray_address),
         },
         reference_name="known",
+        gaps="known",
     )
-    outcome = run_cases(cases, config, console=err, description=title)
+    try:
+        outcome = run_cases(cases, config, console=err, description=title)
+    except ConnectionError as e:
+        _fail(str(e))
     written = write_reports(out_dir, outcome, info)
     summaries = append_known(out_dir, outcome.records)
     if as_json:
@@ -158,6 +199,9 @@ def psplib_cmd(
     first: FirstOpt = None,
     sample: SampleOpt = None,
     seed: SeedOpt = 0,
+    compare: CompareOpt = None,
+    executor: ExecutorOpt = Executor.process,
+    ray_address: RayAddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """PSPLIB J30 (480 RCPSP instances): gap to the proven optimum of each."""
@@ -176,6 +220,7 @@ def psplib_cmd(
             first=first,
             sample=sample,
             seed=seed if sample else None,
+            compare=compare.value if compare else None,
             out=out_dir,
         ),
         cases=cases,
@@ -185,6 +230,9 @@ def psplib_cmd(
         time_limit=time_limit,
         settings={"data": str(root / "psplib_j30"), "sample seed": seed if sample else "none"},
         as_json=as_json,
+        executor=executor,
+        ray_address=ray_address,
+        other=PYJOBSHOP_RCPSP if compare else None,
     )
 
 
@@ -208,6 +256,8 @@ def mspsp_cmd(
     first: Annotated[int | None, typer.Option(min=1, help="Only the first N of each set.")] = None,
     sample: SampleOpt = None,
     seed: SeedOpt = 0,
+    executor: ExecutorOpt = Executor.process,
+    ray_address: RayAddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """MSPSP sets 1a, 2a, 2b, 2c: gap to the proven optimum or best known of each."""
@@ -232,6 +282,8 @@ def mspsp_cmd(
         time_limit=time_limit,
         settings={"data": str(root / "mspsp"), "sets": ", ".join(sets)},
         as_json=as_json,
+        executor=executor,
+        ray_address=ray_address,
     )
 
 
@@ -244,6 +296,8 @@ def fjsp_cmd(
     jobs: JobsOpt = 1,
     workers: WorkersOpt = 2,
     time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 60.0,
+    executor: ExecutorOpt = Executor.process,
+    ray_address: RayAddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Brandimarte FJSP mk01-mk10: gap to the best known makespan of each."""
@@ -272,4 +326,6 @@ def fjsp_cmd(
         time_limit=time_limit,
         settings={"data": str(root / "fjsp_brandimarte")},
         as_json=as_json,
+        executor=executor,
+        ray_address=ray_address,
     )

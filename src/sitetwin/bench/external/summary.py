@@ -78,9 +78,24 @@ def _test(gap: float, test: str) -> bool:
     }[test]
 
 
+def _as_other(r: Record) -> Record:
+    """The record seen from its second solver (gap to known recomputed)."""
+    o, known = r.other, r.known_objective
+    gap = None
+    if o is not None and o.objective is not None and known is not None:
+        gap = (o.objective - known) / max(abs(known), 1e-9)
+    return r.model_copy(update={"main": o, "other": None, "gap_to_known": gap})
+
+
 def known_summaries(records: Sequence[Record]) -> list[KnownSummary]:
+    """Per family; with a second solver, its rows too (family ``j30 (pyjobshop)``)."""
     families = list(dict.fromkeys(r.family for r in records))
-    return [KnownSummary.of(f, [r for r in records if r.family == f]) for f in families]
+    out = [KnownSummary.of(f, [r for r in records if r.family == f]) for f in families]
+    for f in families:
+        others = [_as_other(r) for r in records if r.family == f and r.other is not None]
+        if others and (name := next(r.main.solver for r in others if r.main is not None)):
+            out.append(KnownSummary.of(f"{f} ({name})", others))
+    return out
 
 
 def _markdown(records: Sequence[Record], summaries: Sequence[KnownSummary]) -> list[str]:
