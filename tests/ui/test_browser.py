@@ -397,3 +397,55 @@ def test_speaking_sends_the_recording_to_the_transcription_endpoint(
         page.wait_for_selector("#command-dropped", timeout=20_000)
         page.close()
         w.assert_clean()
+
+
+MARKERS_ON_THEIR_WORK = """() => {
+  const box = (n) => n.getBoundingClientRect();
+  const out = [];
+  document.querySelectorAll("#site-body g.robot[data-status=working][data-task]").forEach((g) => {
+    const task = g.dataset.task;
+    const mark = box(g.querySelector("circle, polygon"));
+    const x = mark.left + mark.width / 2, y = mark.top + mark.height / 2;
+    const els = [...document.querySelectorAll("#site-body g.element[data-tasks]")]
+      .filter((e) => e.dataset.tasks.split(" ").includes(task));
+    const gaps = els.map((e) => {
+      const b = box(e.querySelector("polygon"));
+      return Math.max(b.left - x, 0, x - b.right) + Math.max(b.top - y, 0, y - b.bottom);
+    });
+    out.push({robot: g.dataset.robot, task, gap: gaps.length ? Math.min(...gaps) : null});
+  });
+  return out;
+}"""
+
+
+def test_a_working_robot_is_drawn_on_the_element_it_builds_and_idle_ones_in_view(
+    bim_served: tuple[LiveServer, dict[Role, str]], open_page: OpenPage
+) -> None:
+    server, tokens = bim_served
+    w = open_page()
+    page = w.page
+    sign_in(w, server.url, tokens[Role.VIEWER], BIM)
+    page.click("#tab-site")
+    page.wait_for_selector("svg.site-svg g.robot")
+
+    def on_elements() -> list[dict[str, object]] | None:
+        """Working robots whose task builds a drawn element (a storey has no footprint)."""
+        found: list[dict[str, object]] = page.evaluate(MARKERS_ON_THEIR_WORK)
+        return [r for r in found if r["gap"] is not None] or None
+
+    working = wait_for(on_elements, 60, "a robot working on an element of the BIM model")
+    assert [r for r in working if float(str(r["gap"])) > 12] == [], working
+    assert page.locator("text.store", has_text="elsewhere").count() == 0
+    assert page.locator("g.robot.off-plan").count() == 0, "every robot is in the plan's frame"
+    svg = page.locator("svg.site-svg").bounding_box()
+    scroller = page.locator(".site-scroll").bounding_box()
+    assert svg is not None and scroller is not None
+    assert svg["height"] <= scroller["height"], "the whole plan is in view without scrolling"
+    for robot in page.locator("svg.site-svg g.robot").all():
+        b = robot.bounding_box()
+        assert (
+            b is not None
+            and svg["y"] <= b["y"]
+            and b["y"] + b["height"] <= svg["y"] + svg["height"]
+        )
+    w.shot("site-robots-on-their-elements")

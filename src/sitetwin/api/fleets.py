@@ -14,6 +14,7 @@ import time
 from datetime import datetime
 
 from sitetwin.api.registry import SiteConfig
+from sitetwin.api.site_view import sim_places
 from sitetwin.domain.models import Project
 from sitetwin.errors import InvalidValueError
 from sitetwin.fleet.adapter import RobotAdapter, RobotReport, TaskOrder
@@ -88,6 +89,7 @@ def _sim(
         ),
         disruptions=f.scenario.disruptions,
         snapshot=fleet_snapshot(state) if resumed else None,
+        places=sim_places(config, len((state.project or base).robots)),
     )
 
 

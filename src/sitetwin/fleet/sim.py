@@ -9,6 +9,10 @@ happens; it never looks at a plan. Two clocks:
 * ``speed=60`` — paced: one real second is 60 site seconds (``speed`` site hours per real
   hour); orders and injected disruptions take effect at the current paced time.
 
+Robots stand where they work: at the spot of their task while working and back at their
+parking spot once idle, both from ``SitePlaces`` (the BIM model's footprints on a site with a
+model, a fixed 40 m x 20 m frame otherwise), so reported positions and the site plan agree.
+
 Durations get seeded noise per order (``planned * U(1-n, 1+n)``), ``TaskSlow`` stretches the
 remaining work, batteries drain while working and charge while idle (a team waits for a
 member too low to finish), and reports can be duplicated or delayed on purpose to exercise
@@ -51,13 +55,16 @@ from sitetwin.fleet.adapter import (
 from sitetwin.fleet.scenario import Disruption, MaterialDelay, RobotBreakdown, RobotRepair, TaskSlow
 from sitetwin.fleet.snapshot import FleetSnapshot
 
-__all__ = ["STORAGE", "SimConfig", "SimFleet", "task_location"]
+__all__ = ["STORAGE", "SimConfig", "SimFleet", "SitePlaces", "task_location"]
 
 STORAGE = "storage"
 """Where delivered materials wait until a delivery task picks them up."""
 
 _EPS = 1e-9
+TEAM_SPACING = 0.4
+"""Metres between the members of a team at one work spot (so each marker shows)."""
 Proc = Generator[Any, Any, None]
+Point = tuple[float, float]
 
 
 class SimConfig(BaseModel):
@@ -88,6 +95,40 @@ def task_location(task: str) -> tuple[float, float]:
     return 5.0 + h[0] % 40, 5.0 + h[1] % 20
 
 
+class SitePlaces(BaseModel):
+    """Where the simulated fleet works, in the site's frame (the BIM model's metres).
+
+    Without it the fleet uses the 40 m x 20 m frame of ``task_location``; with it every
+    reported position lies where the site plan draws the work, and materials it drops or
+    delivers are reported with their coordinates.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    tasks: dict[str, Point] = Field(default_factory=dict)
+    """The work spot of a task: the centre of the element(s) it builds."""
+    centre: Point | None = None
+    """Where tasks without an element are done (the middle of the site); None: the
+    ``task_location`` frame."""
+    parking: tuple[Point, ...] = ()
+    """Where idle robots wait, robot i at spot i (modulo); empty: a row along y = 0."""
+    storage: Point | None = None
+    """Where delivered materials wait."""
+
+    def task(self, task: str) -> Point:
+        spot = self.tasks.get(task) or self.centre
+        return spot if spot is not None else task_location(task)
+
+    def park(self, index: int) -> Point:
+        return self.parking[index % len(self.parking)] if self.parking else (2.0 * index, 0.0)
+
+    def at(self, name: str, spot: Point | None) -> str:
+        """``name`` with its coordinates, when the site has a frame of its own."""
+        if spot is None or not (self.tasks or self.centre is not None):
+            return name
+        return f"{name} ({spot[0]:g}, {spot[1]:g})"
+
+
 @dataclass
 class _Robot:
     id: str
@@ -95,6 +136,8 @@ class _Robot:
     battery: float
     x: float
     y: float
+    index: int = 0
+    """Its place in the fleet: which parking spot is its own."""
     battery_at: float = 0.0
     order: str | None = None
     broken: bool = False
@@ -126,8 +169,10 @@ class SimFleet:
         config: SimConfig | None = None,
         disruptions: Sequence[Disruption] = (),
         snapshot: FleetSnapshot | None = None,
+        places: SitePlaces | None = None,
     ) -> None:
         self.config = config or SimConfig()
+        self.places = places or SitePlaces()
         start = snapshot.at_hours if snapshot else 0.0
         self.env = simpy.Environment(initial_time=start)
         self._nonce = uuid.uuid4().hex[:8]
@@ -366,14 +411,20 @@ class SimFleet:
     # -- robots -----------------------------------------------------------------------------
 
     def _new_robot(self, rid: str, index: int) -> _Robot:
+        x, y = self.places.park(index)
         return _Robot(
             id=rid,
             status=RobotStatus.IDLE,
             battery=1.0,
-            x=2.0 * index,
-            y=0.0,
+            x=x,
+            y=y,
+            index=index,
             battery_at=float(self.env.now),
         )
+
+    def _park(self, r: _Robot) -> None:
+        """Back to its parking spot (reported with the next status change)."""
+        r.x, r.y = self.places.park(r.index)
 
     def _robot(self, rid: str) -> _Robot:
         try:
@@ -424,6 +475,7 @@ class SimFleet:
             if r.order == o.order.order_id:
                 r.order = None
                 if not r.broken:
+                    self._park(r)
                     self._set(r, RobotStatus.IDLE)
         self._notify()
 
@@ -466,11 +518,12 @@ class SimFleet:
     def _start(self, o: _Order) -> None:
         order = o.order
         o.started = True
-        x, y = task_location(order.task)
-        for rid in order.robots:
+        x, y = self.places.task(order.task)
+        middle = (len(order.robots) - 1) / 2
+        for k, rid in enumerate(order.robots):
             r = self._robots[rid]
             r.order = order.order_id
-            r.x, r.y = x, y
+            r.x, r.y = round(x + (k - middle) * TEAM_SPACING, 3), y
             self._set(r, RobotStatus.WORKING)
         self._emit(TaskStartedReport, order_id=order.order_id, task=order.task, robots=order.robots)
         if order.material:
@@ -521,7 +574,9 @@ class SimFleet:
                 MaterialReport,
                 material=order.material,
                 status=MaterialStatus.DELIVERED,
-                location=order.destination or f"{order.task} drop-off",
+                location=self.places.at(
+                    order.destination or f"{order.task} drop-off", self.places.task(order.task)
+                ),
             )
         self._free(o, order.robots)
 
@@ -542,7 +597,7 @@ class SimFleet:
                 reason=f"robot {robot} broke down",
             )
         if order.material:
-            x, y = task_location(order.task)
+            x, y = self.places.task(order.task)
             self._emit(
                 MaterialReport,
                 material=order.material,
@@ -562,7 +617,7 @@ class SimFleet:
                     MaterialReport,
                     material=material,
                     status=MaterialStatus.DELIVERED,
-                    location=STORAGE,
+                    location=self.places.at(STORAGE, self.places.storage),
                 )
                 self._delivered.add(material)
                 return
@@ -606,6 +661,8 @@ class SimFleet:
                 if not r.broken:
                     return
                 r.broken = False
+                if r.order is None:
+                    self._park(r)
                 self._set(r, RobotStatus.IDLE)
                 self._emit(
                     DisruptionNotice,

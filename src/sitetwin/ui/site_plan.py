@@ -3,9 +3,11 @@
 Elements are the BIM model's footprints when the site has a model, otherwise a schematic
 (one box per construction task, where the simulated fleet works on it, or on a grid). Each
 element is unbuilt (faint, dashed), in progress (hatched) or as-built (solid), and says so
-in its title and in the table under the plan. Robots are drawn where they last reported;
-a robot at work points to the element it works on (robots outside a building's plan are
-drawn in a row above it).
+in its title and in the table under the plan. Robots are drawn where they last reported
+and material lots where the fleet put them; the view is fitted to the footprints and those
+positions together. A robot at work points to the element it works on; robots far outside
+the building (another frame, a yard across town) are drawn in a row above it instead of
+shrinking the plan to a dot.
 """
 
 from __future__ import annotations
@@ -40,6 +42,9 @@ PAD = 40.0
 BAND_ROW = 30.0
 """Height of a row of robots outside a building's plan."""
 BAND_STEP = 92.0
+NEAR = 20.0
+"""Metres beyond a building's plan that a position may lie and still be drawn to scale."""
+LOT_STEP = 10.0
 _DROPPED = re.compile(r"\(\s*(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)\s*\)")
 
 
@@ -151,6 +156,40 @@ class _Frame:
         )
 
 
+def _near(plan: Sequence[Point], p: Point) -> bool:
+    """Within ``NEAR`` metres of the plan's bounding box."""
+    xs, ys = [q[0] for q in plan], [q[1] for q in plan]
+    return min(xs) - NEAR <= p[0] <= max(xs) + NEAR and min(ys) - NEAR <= p[1] <= max(ys) + NEAR
+
+
+def _lots(f: _Frame, placed: Sequence[MaterialPublic], at: Mapping[str, Point]) -> list[Markup]:
+    """Material lots where the fleet reported them, side by side when they share a spot;
+    a spot's name (``storage``) is written under it."""
+    spots: dict[Point, list[MaterialPublic]] = {}
+    for m in placed:
+        if f.inside(*at[m.id]):
+            spots.setdefault(at[m.id], []).append(m)
+    out = []
+    for spot, lots in spots.items():
+        x, y = f.p(*spot)
+        name = _DROPPED.sub("", lots[0].location or "").strip()
+        for i, m in enumerate(lots):
+            out.append(
+                el(
+                    "g",
+                    el("title", f"{m.name or m.id}: on site at {m.location}"),
+                    el("rect", x=x - 4 + i * LOT_STEP, y=y - 4, width="8", height="8"),
+                    class_="lot",
+                    data_material=m.id,
+                    data_x=spot[0],
+                    data_y=spot[1],
+                )
+            )
+        if name == "storage":
+            out.append(el("text", "storage", x=x - 4, y=y + 18, class_="store"))
+    return out
+
+
 def _centre(poly: Sequence[Point]) -> Point:
     return sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
 
@@ -172,6 +211,7 @@ def _element(f: _Frame, e: PlanElement) -> Markup:
         class_=f"element el-{e.state}",
         data_element=e.key,
         data_state=e.state,
+        data_tasks=" ".join(e.tasks),
     )
 
 
@@ -232,6 +272,7 @@ def _robot(
         class_=f"robot robot-{r.status} {shape}",
         data_robot=r.id,
         data_status=r.status,
+        data_task=r.task,
     )
 
 
@@ -252,9 +293,9 @@ def render_site_plan(
         m.id: p for m in materials if m.status == "delivered" and (p := _dropped_at(m.location))
     }
     points: list[Point] = [p for e in elements for p in e.polygon]
-    if source != "bim" or not points:
-        points += [(r.x, r.y) for r in located if r.x is not None and r.y is not None]
-        points += list(dropped.values())
+    where = [(r.x, r.y) for r in located if r.x is not None and r.y is not None]
+    where += list(dropped.values())
+    points += [p for p in where if _near(points, p)] if source == "bim" and points else where
     f = _Frame(points)
     away = [r for r in located if r.x is not None and r.y is not None and not f.inside(r.x, r.y)]
     per_row = max(int((WIDTH - PAD - 160) // BAND_STEP), 1)
@@ -271,29 +312,24 @@ def render_site_plan(
         if m.status == "carried":
             for rid in m.robots:
                 carried.setdefault(rid, []).append(m.name or m.id)
-    lots = []
-    for m in materials:
-        if m.id in dropped and f.inside(*dropped[m.id]):
-            x, y = f.p(*dropped[m.id])
-            lots.append(
-                el(
-                    "g",
-                    el("title", f"{m.name or m.id}: {m.location}"),
-                    el("rect", x=x - 4, y=y - 4, width="8", height="8"),
-                    class_="lot",
-                    data_material=m.id,
-                )
-            )
-    in_store = [m for m in materials if m.status == "delivered" and m.id not in dropped]
-    store = el(
-        "text",
-        f"▣ storage: {len(in_store)} lot{'s' * (len(in_store) != 1)} "
-        f"({', '.join(m.name or m.id for m in in_store[:6])}{'…' if len(in_store) > 6 else ''})"
+    lots = _lots(f, [m for m in materials if m.id in dropped], dropped)
+    in_store = [
+        m
+        for m in materials
+        if m.status == "delivered" and not (m.id in dropped and f.inside(*dropped[m.id]))
+    ]
+    names = ", ".join(m.name or m.id for m in in_store[:6]) + ("…" if len(in_store) > 6 else "")
+    store = (
+        el(
+            "text",
+            f"▣ on site, not on this plan: {len(in_store)} lot{'s' * (len(in_store) != 1)}"
+            f" ({names})",
+            x=PAD,
+            y=f.height - 10,
+            class_="store",
+        )
         if in_store
-        else "▣ storage: empty",
-        x=PAD,
-        y=f.height - 10,
-        class_="store",
+        else None
     )
     title = "BIM model footprints" if source == "bim" else "Schematic site plan"
     return el(
