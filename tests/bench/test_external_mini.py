@@ -15,6 +15,7 @@ from typing import Any
 
 import pytest
 from mini_benchmarks import FJSP_OPTIMUM, MSPSP_OPTIMUM, PSPLIB_OPTIMUM, write_mini_benchmarks
+from svg_marks import instance_marks
 
 from sitetwin.bench.external import load_dzn, load_fjs, load_sm
 from sitetwin.bench.external.cases import external_options
@@ -92,6 +93,9 @@ def _report(out: Path) -> dict[str, Any]:
     assert data["ok"], data["failed"]
     assert (out / "report.md").is_file()
     assert (out / "times.svg").is_file()
+    names = [r["name"] for r in data["records"]]
+    assert [t.split(":")[0] for t in instance_marks(out / "gaps.svg")] == names
+    assert not (out / "compare.svg").exists(), "no second solver, no comparison plot"
     return data
 
 
