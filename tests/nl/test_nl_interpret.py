@@ -236,6 +236,10 @@ CASES: list[tuple[str, str, list[Change]]] = [
     ("R1-2 is down", "case", [RobotDown(robot="R1-2")]),
     ("robot R3-1 is back", "history", [RobotUp(robot="R3-1")]),
     ("R3-1 has been repaired", "history", [RobotUp(robot="R3-1")]),
+    # Not down in the project, but the site says it is back: one more robot in the paper's
+    # form, as the hand-written corpora (tests/nl/data) label it.
+    ("DL-1 is working again.", "masonry", [RobotUp(robot="DL-1")]),
+    ("R6-1 is back in service.", "history", [RobotUp(robot="R6-1")]),
     ("R2-1 broke down", "case", [RobotDown(robot="R2-1")]),
     (
         "one of the robots capable of handling heavy loads and performing fine, precise tasks "
@@ -447,8 +451,6 @@ NO_CHANGE: list[tuple[str, str]] = [
     ("the concrete printer will be here in 2 hours", "masonry"),
     ("What if the slab takes 4 hours?", "masonry"),
     ("Drilling machine is not functioning, so the wall will be drilled manually.", "case"),
-    ("DL-1 is working again.", "masonry"),
-    ("R6-1 is back in service.", "history"),
     ("The slab pour and the brick delivery can now run in parallel.", "masonry"),
     ("Hey, just checking in - how is the painting going?", "case"),
     ("Electrical conduit installation has to wait for the wall drilling, as planned.", "case"),

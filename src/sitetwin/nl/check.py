@@ -104,8 +104,8 @@ def settle(
         if isinstance(item, Clarification):
             questions.append(item)
             continue
-        if is_no_op(project, item.change):
-            continue
+        if is_no_op(project, item.change) and not isinstance(item.change, RobotUp):
+            continue  # "R1-2 is back" though it was not down: the site counts it as one more
         quote = _quote(text, item.span)
         if item.confidence < MIN_CONFIDENCE:
             questions.append(

@@ -76,6 +76,8 @@ class Cue:
     """Robot additions that need no "more"/"new" to mean more robots ("rented")."""
     terse: bool = False
     """Found without a verb ("painting 1.5 h"): less certain (``terse``)."""
+    guessed: bool = False
+    """Decided from the clause's contents, not a known phrase: less certain (``fallback``)."""
 
 
 @dataclass(frozen=True, slots=True)

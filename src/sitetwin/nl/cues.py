@@ -14,6 +14,7 @@ from sitetwin.nl.cue_base import VAGUE, Cue, Kind, Spec
 from sitetwin.nl.cues_order import ORDER_SPECS
 from sitetwin.nl.cues_robots import ROBOT_SPECS
 from sitetwin.nl.cues_time import TIME_SPECS
+from sitetwin.nl.fallback import fallback_words
 from sitetwin.nl.numbers import (
     COUNT,
     DURATION,
@@ -110,4 +111,4 @@ def cue_words() -> frozenset[str]:
     words: set[str] = set()
     for src in sources:
         words.update(re.findall(r"[a-z]{3,}", re.sub(r"\\[a-zA-Z]", " ", src)))
-    return frozenset(words)
+    return frozenset(words) | fallback_words()

@@ -68,7 +68,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_BACK,
         pattern(
             r"\b(?:back(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
-            r"|in\s+operation))?(?!\s+(?:in|within|after|by|at|around)\s)|repaired|fixed|working\s+again|running\s+again|up\s+again"
+            r"|in\s+operation))?(?!\s+(?:in|within|after|by|at|around)\s)|repaired|fixed|working\s+again|running\s+again|(?<!acting\s)up\s+again"
             r"|online\s+again|operational(?:\s+again)?|recharged|charged\s+(?:again|up)"
             r"|fully\s+charged|available\s+again|returned|restored|up\s+and\s+running"
             r"|in\s+service\s+again)\b"

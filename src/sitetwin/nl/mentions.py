@@ -24,6 +24,9 @@ class TaskMention:
     """Follows a preposition ("materials *for the duct installation*"): rarely the subject."""
     words: frozenset[str] = frozenset()
     """The catalogue words it was linked from (empty for a literal id)."""
+    default: bool = False
+    """Several tasks fit and the work was taken ("the windows are in" is the install, not the
+    move): a late thing may still mean its delivery (``rules``)."""
 
     @property
     def ambiguous(self) -> bool:

@@ -106,6 +106,7 @@ _DURATION_NAMED = (
     r"|(?P<q>(?:(?:a|one)[\s-]+)?quarter(?:\s+of)?(?:\s+an)?[\s-]+hour)"
     rf"|(?P<a6>{_N})\s*-?\s*(?P<x6>{_X})?{_H}"
     rf"|(?P<a7>{NUMBER}|a\s+couple\s+of)\s*-?\s*(?P<x7>{_X})?{_M}"
+    r"|(?P<a8>[1-9]\d{1,2})m"  # "90m", "+30m": a foreman's minutes ("2m wide" is not)
     r")(?![\w])"
 )
 
@@ -251,6 +252,8 @@ def parse_duration(text: str) -> Duration | None:
         hours = 0.25
     elif g["a6"] is not None:
         hours = parse_number(g["a6"])
+    elif g["a8"] is not None:
+        hours = float(g["a8"]) / 60
     else:
         mins = parse_number(g["a7"])
         hours = None if mins is None else mins / 60

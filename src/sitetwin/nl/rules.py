@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from itertools import combinations
 
 from sitetwin.changes import (
@@ -31,10 +31,11 @@ from sitetwin.domain.models import Project
 from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
+from sitetwin.nl.fallback import fallback_cues
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
-from sitetwin.nl.numbers import DURATION, parse_duration
+from sitetwin.nl.numbers import DURATION, NUMBER, parse_duration, parse_number
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
@@ -46,6 +47,7 @@ WEAK_CUE = 0.85
 CARRIED = 0.85
 HEDGED = 0.85
 TERSE = 0.8
+GUESSED = 0.85
 
 _NEGATION = re.compile(r"\b(?:not|never|cannot|hardly|neither|nor)\b|n't\b|\bno\b(?!\s*,)")
 _HEDGE = re.compile(
@@ -108,6 +110,19 @@ _ELLIPSIS = re.compile(
 
 
 _AMOUNT = re.compile(DURATION)
+_PART_OF = re.compile(rf"\b(?P<n>{NUMBER})\s+of\s+(?:the|our|these|those|its|their)\s+$")
+_PIECE = re.compile(r",\s*|\s+-+\s+|[()]|:\s")
+
+
+def _pieces(text: str, start: int, end: int) -> list[tuple[int, int]]:
+    """The comma-, dash- and bracket-separated pieces of a clause."""
+    out: list[tuple[int, int]] = []
+    s = start
+    for m in _PIECE.finditer(text, start, end):
+        out.append((s, m.start()))
+        s = m.end()
+    out.append((s, end))
+    return [(a, b) for a, b in out if b > a]
 
 
 def _subject_of(change: Change) -> tuple[str, ...]:
@@ -141,6 +156,18 @@ _FAMILY = {
 }
 
 
+def _same(change: Change) -> object:
+    """What makes two changes the same (a conflict is an unordered pair)."""
+    if isinstance(change, AddConflict | RemoveConflict):
+        return (change.kind, frozenset(change.tasks))
+    return change
+
+
+def _undecided(m: TaskMention) -> TaskMention:
+    """A mention taken as the work, put back as the question it was."""
+    return TaskMention(m.start, m.end, m.candidates, (), 0.0, m.modifier, m.words)
+
+
 def _start(cue: Cue) -> int:
     return cue.start
 
@@ -165,6 +192,8 @@ class _Reader:
     _verb_canons: frozenset[str] = field(init=False, default=frozenset())
     _repaired: Repaired = field(init=False)
     out: list[Draft | Clarification] = field(default_factory=list)
+    _emitted: list[tuple[int, int]] = field(default_factory=list)
+    """The span (of the repaired text) of every draft emitted, in order."""
 
     def __post_init__(self) -> None:
         self.linker = linker_for(self.project)
@@ -198,6 +227,7 @@ class _Reader:
     def emit(self, change: Change, span: tuple[int, int], confidence: float) -> None:
         conf = round(max(0.0, min(1.0, confidence)), 3)
         self.out.append(Draft(change, self._repaired.span(*span), conf))
+        self._emitted.append(span)
 
     def quote(self, span: tuple[int, int]) -> str:
         """The original words of a span of the (repaired) text."""
@@ -226,11 +256,68 @@ class _Reader:
             if not view.cues and last is not None and self._ellipsis(views, i):
                 self._again(last[0], view, last[1] * CARRIED)
             last = self._clause(views, i, history) or last
+            self._fallback(views, i, history, before)
             if _CORRECTION.search(c.text):
                 if len(self.out) == before:
                     self._correct_amount(c)
                 self._correct(before)
             history.extend(view.tasks)
+
+    def _fallback(
+        self, views: list[_ClauseView], i: int, history: list[TaskMention], before: int
+    ) -> None:
+        """The clause (or a comma-separated piece of it) that said nothing the cues know,
+        read from its contents instead (``fallback``)."""
+        view = views[i]
+        c = view.clause
+        if not (view.tasks or view.robots):  # "Correction: 2 hours" is for the corrections
+            return
+        drafts = [d for d in self.out[before:] if isinstance(d, Draft)]
+        if not drafts:
+            self._guess(views, i, view, history, before)
+            return
+        said = self._emitted[-len(drafts) :]
+        for s, e in _pieces(self.text, c.start, c.end):
+            if any(a < e and s < b for a, b in said):
+                continue
+            tasks = [m for m in view.tasks if s <= m.start and m.end <= e]
+            robots = [r for r in view.robots if s <= r.start and r.end <= e]
+            if not (tasks or robots):
+                continue
+            piece = Clause(s, e, self.text[s:e], c.sentence, c.question)
+            self._guess(views, i, _ClauseView(piece, tasks, robots, [], False), history, None)
+
+    def _guess(
+        self,
+        views: list[_ClauseView],
+        i: int,
+        view: _ClauseView,
+        history: list[TaskMention],
+        before: int | None,
+    ) -> None:
+        c = view.clause
+        cues = fallback_cues(self.text, c.start, c.end, view.tasks, view.robots)
+        if not cues:
+            return
+        mark = len(self.out)
+        saved = self.out[before:] if before is not None else []
+        if before is not None:
+            del self.out[before:]
+            mark = before
+        guessed = [replace(cue, guessed=True) for cue in cues]
+        trial = [
+            *views[:i],
+            _ClauseView(c, view.tasks, view.robots, guessed, False),
+            *views[i + 1 :],
+        ]
+        self._clause(trial, i, history)
+        said = {_same(d.change) for d in self.out[:mark] if isinstance(d, Draft)}
+        self.out[mark:] = [
+            d for d in self.out[mark:] if not (isinstance(d, Draft) and _same(d.change) in said)
+        ]
+        if not any(isinstance(d, Draft) for d in self.out[mark:]):
+            del self.out[mark:]
+            self.out.extend(saved)
 
     def _ellipsis(self, views: list[_ClauseView], i: int) -> bool:
         """ "..., and so is the wiring", "same for the painting", "the wiring too"."""
@@ -284,12 +371,13 @@ class _Reader:
         for j, cue in enumerate(view.cues):
             lo = view.cues[j - 1].end if j else c.start
             hi = view.cues[j + 1].start if j + 1 < len(view.cues) else c.end
-            if self._negated(cue, lo):
+            if not cue.guessed and self._negated(cue, lo):
                 continue
             if cue.weak and not self._directive(c):
                 continue
             conf = BASE_CONFIDENCE * (WEAK_CUE if cue.weak else 1.0)
             conf *= TERSE if cue.terse else 1.0
+            conf *= GUESSED if cue.guessed else 1.0
             if self._hedged(c, cue):
                 conf *= HEDGED
             if cue.kind in _SUBJECT_KINDS:
@@ -310,7 +398,10 @@ class _Reader:
         t = self.text
         robots = self.linker.robots(t, clause.start, clause.end)
         masked = [(r.start, r.end) for r in robots]
-        tasks = self.linker.tasks(t, clause.start, clause.end, masked)
+        tasks = [
+            self.linker.work(t, clause.start, m)
+            for m in self.linker.tasks(t, clause.start, clause.end, masked)
+        ]
         cues = [
             c
             for c in find_cues(t, clause.start, clause.end)
@@ -409,6 +500,8 @@ class _Reader:
         span = cue_span if carried else self._span(cue_span, *[(m.start, m.end) for m in group])
         if cue.kind in _LATE_KINDS:
             group = [self._material(m) for m in group]
+        elif _FAMILY[cue.kind] == "duration":  # "the conduit will take 2 h": move or install?
+            group = [_undecided(m) if m.default and not self._names_work(m) else m for m in group]
         for m in group:
             if m.ambiguous:
                 self.ask_task(m)
@@ -422,6 +515,11 @@ class _Reader:
         for tid in targets:
             self._subject_change(cue, tid, span, conf)
 
+    def _names_work(self, m: TaskMention) -> bool:
+        """ "The ductwork", "the paint job", "the conduit crew": the work, not the thing."""
+        toks = tokenize(self.text, m.start, min(len(self.text), m.end + 8))
+        return any(canon(t.text) in _WORK or t.text.endswith("work") for t in toks)
+
     def _material(self, m: TaskMention) -> TaskMention:
         """ "The window frames are late": a thing, not work, is late, so its delivery is.
 
@@ -431,14 +529,20 @@ class _Reader:
         said = {
             canon(t.text) for t in tokenize(self.text, m.start, min(len(self.text), m.end + 12))
         }
-        if not m.ambiguous or m.words & self._verb_canons or said & _WORK:
+        if not (m.ambiguous or m.default):
             return m
+        if m.words & self._verb_canons or said & _WORK:  # "the conduit *guys* are late"
+            return _undecided(m) if m.default else m
         moves = [c for c in m.candidates if c in self.linker.transport]
         if len(moves) > 1:
             moves = [c for c in moves if self.linker.nouns(c) == set(m.words) - GENERIC]
         if len(moves) != 1:
             return m
-        return TaskMention(m.start, m.end, m.candidates, (moves[0],), 0.75, m.modifier, m.words)
+        copies = self.linker.members(moves[0])
+        work = self.linker.members(m.targets[0]) if m.targets else []
+        k = work.index(m.targets[0]) if m.targets and m.targets[0] in work else 0
+        target = copies[k] if k < len(copies) else moves[0]
+        return TaskMention(m.start, m.end, m.candidates, (target,), 0.75, m.modifier, m.words)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
         task = self.project.tasks[tid]
@@ -661,6 +765,8 @@ class _Reader:
             n = None
         else:
             n = count.n
+        if part := _PART_OF.search(self.text, 0, mention.start):  # "one of the two sprayers"
+            n = int(parse_number(part.group("n")) or 1)
         if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
         if cue.kind is Kind.ROBOT_BACK:
@@ -716,7 +822,23 @@ class _Reader:
         return True
 
     def result(self, backend: str) -> Interpretation:
-        return settle(self.original, self.project, backend, self.out)
+        return settle(self.original, self.project, backend, _once(self.out))
+
+
+def _once(items: list[Draft | Clarification]) -> list[Draft | Clarification]:
+    """A change read twice from overlapping words (two readings of one phrase) is one."""
+    out: list[Draft | Clarification] = []
+    for item in items:
+        if isinstance(item, Draft) and any(
+            isinstance(d, Draft)
+            and _same(d.change) == _same(item.change)
+            and d.span[0] < item.span[1]
+            and item.span[0] < d.span[1]
+            for d in out
+        ):
+            continue
+        out.append(item)
+    return out
 
 
 def interpret_rules(text: str, project: Project) -> Interpretation:

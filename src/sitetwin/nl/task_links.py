@@ -13,7 +13,7 @@ from sitetwin.nl.lexicon import (
 )
 from sitetwin.nl.link_index import Group, LinkIndex, Word, words_of
 from sitetwin.nl.mentions import TaskMention
-from sitetwin.nl.numbers import NUMBER, parse_ordinal
+from sitetwin.nl.numbers import NUMBER, parse_number, parse_ordinal
 
 __all__ = ["TaskLinks"]
 
@@ -26,6 +26,17 @@ _COPY_BEFORE = re.compile(
     r"|\bthe\s+(?P<o>first|second|third|fourth|fifth|sixth|\d+(?:st|nd|rd|th)|other|last)\s+"
     r"(?:one\s+of\s+the\s+)?)$"
 )
+
+
+_NAMED_AS_WORK = re.compile(r"\s+(?:task|job|work|activity|step|thing)s?\b")
+
+
+_SET = re.compile(
+    r"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:\w+[\s-]+)?sets?\b"
+    r"|sets?\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
+    r"|(?P<all>both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?sets\b)"
+)
+"""A set of copies ("the second window set", "set 2", "both sets"): not a task word."""
 
 
 def _predicate(chunk: list[Word]) -> bool:
@@ -42,7 +53,10 @@ class TaskLinks(LinkIndex):
     ) -> list[TaskMention]:
         """Task mentions in ``text[start:end]`` (normalised text), in order."""
         found: list[TaskMention] = []
-        taken: list[tuple[int, int]] = list(masked)
+        taken: list[tuple[int, int]] = [
+            *masked,
+            *(m.span() for m in _SET.finditer(text, start, end)),
+        ]
         for tid, pattern in self._task_ids:
             for m in pattern.finditer(text, start, end):
                 if any(s < m.end() and m.start() < e for s, e in taken):
@@ -166,6 +180,8 @@ class TaskLinks(LinkIndex):
         """
         m = _COPY_BEFORE.search(text[clause_start:s])
         q_start = clause_start + m.start() if m else s
+        if m is None and len(g.members) > 1 and (copy := self._set_copy(text, clause_start, e, g)):
+            return copy, s
         if m and m.group("q"):
             coordination = m.group("q") == "both" and re.match(r"\s*(?:,|and\b)", text[e:])
             if not coordination:
@@ -183,6 +199,27 @@ class TaskLinks(LinkIndex):
         if g.key in self.project.tasks:
             return (g.key,), s
         return ((g.members[0],) if len(g.members) == 1 else ()), s
+
+    @staticmethod
+    def _set_copy(text: str, clause_start: int, e: int, g: Group) -> tuple[str, ...]:
+        """ "The 2nd set frames", "frames for set 2", "applies to both sets": which copies."""
+        stop = re.search(r"[.;\n]", text[e:])
+        hi = e + (stop.start() if stop else len(text) - e)
+        sets = list(_SET.finditer(text, clause_start, hi))
+        if not sets:
+            return ()
+        # the nearest after the mention, else the last before it
+        after = [m for m in sets if m.start() >= e]
+        m = after[0] if after else sets[-1]
+        if m.group("all"):
+            return tuple(g.members)
+        word = m.group("o") or m.group("n") or ""
+        k = parse_ordinal(word) if m.group("o") else parse_number(word)
+        if word == "last":
+            return (g.members[-1],)
+        if k is None or not 1 <= k <= len(g.members) or k != int(k):
+            return ()
+        return (g.members[int(k) - 1],)
 
     @staticmethod
     def _is_modifier(text: str, clause_start: int, s: int) -> bool:
@@ -229,8 +266,33 @@ class TaskLinks(LinkIndex):
             if m.ambiguous:
                 fits = [c for c in m.candidates if c in resolved]
                 if len(fits) == 1:
-                    m = TaskMention(m.start, m.end, m.candidates, (fits[0],), 0.8, m.modifier)
+                    named = bool(set(m.words) - self.verb_canons - GENERIC)  # a thing, not a verb
+                    m = TaskMention(
+                        m.start, m.end, m.candidates, (fits[0],), 0.8, m.modifier, m.words, named
+                    )
             out.append(m)
         return out
+
+    def work(self, text: str, clause_start: int, m: TaskMention) -> TaskMention:
+        """An ambiguous thing ("the window frames") is the work done on it, if one task
+        does exactly that: of the fitting tasks that move nothing, the one whose name adds
+        the fewest other words. "The window *task*" names no thing and stays a question."""
+        nouns = set(m.words) - self.verb_canons - GENERIC
+        if not m.ambiguous or not nouns or _NAMED_AS_WORK.match(text, m.end):
+            return m
+        fits = [
+            (len(self.nouns(c) - nouns), c)
+            for c in m.candidates
+            if c not in self.transport and nouns <= self.nouns(c)
+        ]
+        best = [c for extra, c in fits if extra == min(fits)[0]] if fits else []
+        if len(best) != 1:
+            return m
+        group = self._groups[self._group_of[best[0]]]
+        targets, s = self._copies(text, clause_start, m.start, m.end, group)
+        if not targets:
+            return m
+        conf = round(0.8 * m.confidence if m.confidence else 0.8, 3)
+        return TaskMention(s, m.end, m.candidates, targets, conf, m.modifier, m.words, True)
 
     # ---------------------------------------------------------------------------- robots

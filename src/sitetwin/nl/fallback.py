@@ -1,0 +1,284 @@
+"""A second reading for a clause the cue patterns left empty: the kind from what it holds.
+
+The cue patterns need a known phrase ("delayed by", "will take"). People write phrasings no
+pattern has seen ("has been re-estimated: 90 min", "went back to the depot", "must be kept
+apart in time"). Here the kind of change is decided from the combination of what the clause
+names (tasks, robots), the quantity it gives (a duration, an hour of the plan, a factor)
+and broad word classes (delay, early, duration, deadline, start, order, together, robot
+down / added / back), matched by stem and with one typo allowed. The result is ordinary
+cues, so the arguments are found and checked as for any other cue.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from functools import lru_cache
+
+from rapidfuzz.distance import OSA
+
+from sitetwin.nl.cue_base import Cue, Kind
+from sitetwin.nl.mentions import RobotMention, TaskMention
+from sitetwin.nl.numbers import (
+    DURATION,
+    FACTOR,
+    TIMEPOINT,
+    parse_duration,
+    parse_factor,
+    parse_timepoint,
+)
+from sitetwin.nl.text import Token, stem, tokenize
+
+__all__ = ["fallback_cues", "fallback_words"]
+
+_CLASSES: dict[str, str] = {
+    "delay": "late later delay delayed behind postpone postponed push pushed slip slipped "
+    "defer deferred hold held overdue lag lagging overran overrun eta wait waiting setback "
+    "stuck pushback",
+    "early": "early earlier sooner ahead forward advance advanced",
+    "more": "more longer extra additional slower overtime",
+    "less": "less shorter quicker faster fewer saves saving",
+    "duration": "take takes taking took last lasts need needs run runs estimate estimated "
+    "re-estimated reestimated duration allow budget require requires long will now instead "
+    "rather realistically",
+    "deadline": "by finish finished done complete completed deadline latest ready wrapped end",
+    "start": "start starts starting begin begins kick earliest from before b4 until till "
+    "after commence",
+    "order": "before b4 after until till once following first then prior precede precedes "
+    "wait waits waiting depend depends dependent prerequisite ahead sequence",
+    "together": "same parallel together overlap overlapping simultaneous simultaneously "
+    "concurrent concurrently apart clash clashing alongside",
+    "sharing": "separate separately share shares sharing shared",
+    "down": "down broken broke dead offline fault faulty failed failure lost fewer removed "
+    "withdrawn out depot workshop repair maintenance battery flat died crashed unavailable "
+    "missing gone calibration charging service servicing tyre tire puncture "
+    "decommissioned recalled",
+    "added": "more extra additional another new arrived arriving arrive added joined rented "
+    "hired loan borrowed delivered commissioned coming got gets received showed plus",
+    "back": "back fixed repaired returned restored online operational again working",
+}
+_NEGATION = re.compile(r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't)\b")
+_RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\b")
+_TO_DEPOT = re.compile(r"\bback\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)")
+_BACK_UP = re.compile(r"\bback\s+(?:up|online|in|on|from|to\s+work|again)\b|\bfixed|\brepaired")
+_INSTEAD = re.compile(r"\b(?:instead\s+of|rather\s+than|not|vs\.?|versus|from)\s*$")
+_TIMEPOINT, _FACTOR, _DURATION = (re.compile(p) for p in (TIMEPOINT, FACTOR, DURATION))
+_PLUS = re.compile(r"(?:^|[\s(])([+-])\s*$")
+
+
+@lru_cache(maxsize=1)
+def _stems() -> dict[str, frozenset[str]]:
+    return {name: frozenset(stem(w) for w in words.split()) for name, words in _CLASSES.items()}
+
+
+@lru_cache(maxsize=4096)
+def _classes_of(word: str) -> frozenset[str]:
+    """The word classes a word is in: by stem, or one edit from a long class word."""
+    s = stem(word)
+    found = {name for name, stems in _stems().items() if s in stems}
+    if found or len(word) < 6:
+        return frozenset(found)
+    for name, words in _CLASSES.items():
+        if any(
+            w[0] == word[0] and len(w) >= 6 and OSA.distance(word, w, score_cutoff=1) <= 1
+            for w in words.split()
+        ):
+            found.add(name)
+    return frozenset(found)
+
+
+def fallback_words() -> frozenset[str]:
+    """The class words (for the spelling repair's vocabulary)."""
+    return frozenset(w for words in _CLASSES.values() for w in words.split() if w.isalpha())
+
+
+_WISH = re.compile(
+    r"\b(?:need|needs|want|wants|request|requested|order|ordered|tomorrow|next|will|going\s+to"
+    r"|could|should|would|hope|hoping|maybe|might|asked)\b"
+)
+_HERE = re.compile(r"\b(?:here|arrived|on\s+site|today|delivered|this\s+morning|just)\b")
+_B4 = re.compile(r"\bb4\b")
+_FINE = re.compile(
+    r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?)|on\s+(?:time|track"
+    r"|schedule))\b"
+)
+
+
+def _found(text: str, start: int, end: int) -> dict[str, list[Token]]:
+    out: dict[str, list[Token]] = {}
+    for tok in tokenize(text, start, end):
+        for name in _classes_of(tok.text):
+            out.setdefault(name, []).append(tok)
+    for m in _B4.finditer(text, start, end):  # "b4" is two tokens to ``tokenize``
+        for name in ("order", "start"):
+            out.setdefault(name, []).append(Token("before", m.start(), m.end()))
+            out[name].sort(key=lambda t: t.start)
+    return out
+
+
+def _negated_before(text: str, start: int, pos: int) -> bool:
+    words = text[start:pos].split()[-3:]
+    return bool(_NEGATION.search(" ".join(words)))
+
+
+def fallback_cues(
+    text: str,
+    start: int,
+    end: int,
+    tasks: Sequence[TaskMention],
+    robots: Sequence[RobotMention],
+) -> list[Cue]:
+    """Cues for ``text[start:end]`` decided from its contents; empty if nothing fits."""
+    words = _found(text, start, end)
+    if robots:
+        cues = _robot_cues(text, start, end, words)
+        if cues or not tasks:
+            return cues
+    ids = {t for m in tasks for t in (m.targets or m.candidates[:1])}
+    times = list(_TIMEPOINT.finditer(text, start, end))
+    factors = list(_FACTOR.finditer(text, start, end))
+    durations = [
+        m
+        for m in _DURATION.finditer(text, start, end)
+        if not any(t.start() <= m.start() < t.end() for t in times)
+    ]
+    if len(ids) >= 2 and not (times or factors or durations):
+        return _pair_cues(text, start, end, tasks, words)
+    if factors:
+        f = factors[0]
+        value = parse_factor(f.group())
+        return [] if value is None else [Cue(Kind.DURATION_FACTOR, f.start(), f.end(), value)]
+    if times:
+        return _time_cues(text, start, times[0], words)
+    if durations:
+        return _duration_cues(text, start, end, durations, words)
+    return []
+
+
+def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) -> list[Cue]:
+    body = text[start:end]
+    if _FINE.search(body):
+        return []
+    if m := _TO_DEPOT.search(body):
+        return [Cue(Kind.ROBOT_DOWN, start + m.start(), start + m.end())]
+    if (m2 := _BACK_UP.search(body)) and "down" not in words:
+        return [Cue(Kind.ROBOT_BACK, start + m2.start(), start + m2.end())]
+    for name, kind in (("down", Kind.ROBOT_DOWN), ("back", Kind.ROBOT_BACK)):
+        if name in words and not (name == "down" and "back" in words):
+            tok = words[name][0]
+            if not _negated_before(text, start, tok.start):
+                return [Cue(kind, tok.start, tok.end)]
+    if "added" in words and not (_WISH.search(body) and not _HERE.search(body)):
+        tok = words["added"][0]
+        if not _negated_before(text, start, tok.start):
+            return [Cue(Kind.ROBOT_ADDED, tok.start, tok.end, strong=True)]
+    return []
+
+
+def _pair_cues(
+    text: str,
+    start: int,
+    end: int,
+    tasks: Sequence[TaskMention],
+    words: dict[str, list[Token]],
+) -> list[Cue]:
+    body = text[start:end]
+    if "together" in words:
+        tok = words["together"][0]
+        release = bool(re.search(r"\b(?:again|now\s+can|can\s+now|fine|ok|okay)\b", body))
+        kind = Kind.CONFLICT_REMOVE if release and not _NEGATION.search(body) else Kind.CONFLICT_ADD
+        return [Cue(kind, tok.start, tok.end)]
+    if "order" not in words:
+        if "sharing" in words:  # "share a crane": one at a time
+            tok = words["sharing"][0]
+            return [Cue(Kind.CONFLICT_ADD, tok.start, tok.end)]
+        return []
+    tok = words["order"][0]
+    w = tok.text
+    release = bool(_RELEASE.search(body)) or bool(
+        re.search(r"\b(?:doesn't|don't|does\s+not|do\s+not|needn't)\s+(?:need|have)\b", body)
+    )
+    kind = Kind.DEP_REMOVE if release else Kind.DEP_ADD
+    left = [m for m in tasks if m.end <= tok.start]
+    if not left:  # "once the wiring is done, paint": the first named is the predecessor
+        first = min(tasks, key=lambda m: m.start)
+        return [Cue(kind, first.end, first.end, pred_first=True)]
+    negated = bool(_NEGATION.search(text[start : tok.start])) or bool(
+        re.search(r"\b(?:can't|cannot|cant|mustn't|nobody|no\s+one)\b", text[start : tok.start])
+    )
+    if stem(w) in {stem(x) for x in ("before", "b4", "prior", "ahead", "first", "then", "precede")}:
+        pred_first = not negated
+    else:  # after, until, once, wait, depends: the one named after it comes first
+        pred_first = False
+    return [Cue(kind, tok.start, tok.end, pred_first=pred_first)]
+
+
+_BY = re.compile(r"\b(?:by|deadline|latest|no\s+later\s+than)\s+(?:the\s+)?$")
+_UNTIL = re.compile(r"\b(?:until|till|before|b4|earlier\s+than|prior\s+to)\s+(?:the\s+)?$")
+_FROM = re.compile(r"\b(?:after|from|at|earliest|start(?:s|ing)?|begin(?:s|ning)?)\s+(?:the\s+)?$")
+_CANT = re.compile(r"\b(?:can't|cannot|cant|won't|not|no|nobody|never|mustn't|shouldn't)\b")
+_ARRIVES = re.compile(r"\b(?:earliest|arriv\w*|available|not\s+before)\b")
+
+
+def _time_cues(
+    text: str, start: int, time: re.Match[str], words: dict[str, list[Token]]
+) -> list[Cue]:
+    """ "Done by hour 5" is a deadline; "can't start before hour 2", "from hour 3" a start."""
+    value = parse_timepoint(time.group())
+    if value is None:
+        return []
+    before = text[max(start, time.start() - 30) : time.start()]
+    lead = text[start : time.start()]
+    kind: Kind | None = None
+    if _BY.search(before):
+        kind = Kind.DEADLINE
+    elif _UNTIL.search(before):  # "not until hour 3" / "must finish before hour 6"
+        kind = Kind.EARLIEST if _CANT.search(lead) else Kind.DEADLINE
+    elif _FROM.search(before) or _ARRIVES.search(text, start, time.end() + 12):
+        kind = Kind.EARLIEST
+    elif "deadline" in words:
+        kind = Kind.DEADLINE
+    return [] if kind is None else [Cue(kind, time.start(), time.end(), value)]
+
+
+def _duration_cues(
+    text: str,
+    start: int,
+    end: int,
+    durations: Sequence[re.Match[str]],
+    words: dict[str, list[Token]],
+) -> list[Cue]:
+    # "3 hrs not 2", "45 mins instead of 30": the amount not negated is the new one
+    chosen = durations[0]
+    for m in durations:
+        if not _INSTEAD.search(text[start : m.start()]):
+            chosen = m
+            break
+    d = parse_duration(chosen.group())
+    if d is None or d.hours <= 0:
+        return []
+    s, e = chosen.start(), chosen.end()
+    sign = _PLUS.search(text[start:s])
+    if sign:
+        return [Cue(Kind.SHIFT, s, e, d.hours if sign.group(1) == "+" else -d.hours)]
+
+    def said(name: str) -> bool:
+        return any(not _negated_before(text, start, t.start) for t in words.get(name, []))
+
+    if any(_negated_before(text, start, t.start) for t in words.get("duration", [])):
+        return []  # "drilling won't take 2 hours"
+    if said("early"):
+        return [Cue(Kind.SHIFT, s, e, -d.hours)]
+    if said("delay") and not any(_negated_before(text, start, t.start) for t in words["delay"]):
+        return [Cue(Kind.SHIFT, s, e, d.hours)]
+
+    def near(name: str) -> bool:  # "45 mins longer", "an extra 15 minutes", not "extra panels"
+        return any(s - 14 <= t.start and t.end <= e + 12 for t in words.get(name, []))
+
+    if near("more") or d.extra:
+        return [Cue(Kind.DURATION_DELTA, s, e, d.hours)]
+    if near("less"):
+        return [Cue(Kind.DURATION_DELTA, s, e, -d.hours)]
+    if "delay" in words or re.search(r"\bon\s+(?:time|schedule|track)\b", text[start:end]):
+        return []
+    return [Cue(Kind.DURATION, s, e, d.hours)]
