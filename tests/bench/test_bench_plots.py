@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 from svg_marks import instance_marks
 
-from sitetwin.bench.svg import GapMark, Pair, gap_plot, ratio_plot
+from sitetwin.bench import ui
+from sitetwin.bench.svg import GapMark, Pair, Target, gap_plot, ratio_plot, target_plot
 
 SITETWIN = Path(sys.executable).parent / "sitetwin"
 
@@ -74,3 +75,41 @@ def test_scale_writes_a_gap_to_bound_plot(tmp_path: Path) -> None:
         name, gap = t.split(": ")
         (r,) = (r for r in records if r["name"] == name)
         assert gap == f"{r['gap']:.2%}"
+
+
+def _bars(svg: str, tmp_path: Path) -> list[tuple[str, str, float]]:
+    (tmp_path / "t.svg").write_text(svg)
+    root = ET.parse(tmp_path / "t.svg").getroot()
+    return [
+        (e.findtext("{http://www.w3.org/2000/svg}title") or "", e.get("fill") or "",
+         float(e.get("width") or 0))
+        for e in root.iter()
+        if e.get("class") == "figure"
+    ]  # fmt: skip
+
+
+def test_target_plot_colours_met_and_missed_both_ways(tmp_path: Path) -> None:
+    figures = [
+        Target("latency", 40, 50, "ms"),
+        Target("slow", 80, 50, "ms"),
+        Target("rate", 3000, 2000, "events/s", higher_is_better=True),
+        Target("low rate", 1000, 2000, "events/s", higher_is_better=True),
+        Target("missing", None, 10, "ms"),
+    ]
+    bars = _bars(target_plot("t", figures), tmp_path)
+    green, red = "#2ca02c", "#d62728"
+    assert [b[1] for b in bars] == [green, red, green, red, red]
+    assert bars[0][2] < bars[1][2], "bars grow with the measured share of the target"
+    assert bars[4][0] == "missing: not measured" and bars[4][2] == 0
+
+
+def test_ui_targets_plot_has_a_bar_per_goal(tmp_path: Path) -> None:
+    stats = {"n": 5, "median": 10.0, "p95": 20.0, "max": 30.0}
+    results = {
+        "first_paint": {"warm": stats},
+        "gantt": {"painted": {**stats, "p95": 2000.0}},
+        "sse_to_dom": {"summary": stats},
+    }
+    bars = _bars(ui.targets_plot(results), tmp_path)
+    assert len(bars) == len(ui.GOALS_MS)
+    assert [b[1] for b in bars] == ["#2ca02c", "#d62728", "#2ca02c"]

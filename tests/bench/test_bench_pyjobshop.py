@@ -119,3 +119,17 @@ def test_psplib_compare_uses_pyjobshops_own_reader(root: Path, tmp_path: Path) -
     assert data["known"][1]["at_known"] == 1
     assert instance_marks(out / "gaps.svg") == ["j30tiny_1: 0.00%"]
     assert len(instance_marks(out / "compare.svg")) == 1
+
+
+def test_with_our_objective_set_to_makespan_the_comparison_is_strict(tmp_path: Path) -> None:
+    out = tmp_path / "makespan"
+    args = ["--n", "1", "--time-limit", "10", "--compare", "pyjobshop", "--objective", "makespan"]
+    _invoke("paper", *args, "--out", out)
+    data = json.loads((out / "report.json").read_text())
+    assert "--objective makespan" in data["command"]
+    assert len(data["records"]) == len(FAMILIES)
+    for row in data["records"]:
+        assert row["compared_on"] == "objective", "both minimise makespan"
+        assert row["objective"] == row["makespan"] == row["other_objective"], row["name"]
+        assert row["objectives_agree"] is True
+    assert "compared on makespan" not in (out / "report.md").read_text()

@@ -4,6 +4,7 @@ process, real HTTP, real SQLite) writing both reports."""
 from __future__ import annotations
 
 import json
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from typer.testing import CliRunner
@@ -48,4 +49,6 @@ def test_a_small_bench_end_to_end(tmp_path: Path) -> None:
     assert set(report["measured"]) == set(TARGETS)
     assert report["command"].startswith("sitetwin bench twin --out ")
     text = (out / "report.md").read_text()
+    bars = [e for e in ET.parse(out / "targets.svg").getroot().iter() if e.get("class") == "figure"]
+    assert len(bars) == len(TARGETS)
     assert "p95 event → SSE delivery, 2 clients, 7200x" in text and "while a replan runs" in text

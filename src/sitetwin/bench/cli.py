@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import shlex
+from dataclasses import replace
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, NoReturn
@@ -20,6 +21,7 @@ from rich.table import Table
 from sitetwin.bench.external.commands import fjsp_cmd, mspsp_cmd, psplib_cmd
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
+from sitetwin.bench.mqtt import mqtt_cmd
 from sitetwin.bench.narratives.messages_cli import messages_cmd
 from sitetwin.bench.options import (
     Executor,
@@ -36,7 +38,7 @@ from sitetwin.bench.solvers import MEASURES, SOLVERS
 from sitetwin.bench.stats import summarize
 from sitetwin.bench.twin import twin_cmd
 from sitetwin.bench.ui import ui_cmd
-from sitetwin.solver import SolveOptions
+from sitetwin.solver import SolveOptions, Weights
 
 __all__ = ["bench_app"]
 
@@ -57,6 +59,20 @@ class Family(StrEnum):
     conflict = "conflict"
     replan = "replan"
     all = "all"
+
+
+class Objective(StrEnum):
+    paper = "paper"
+    makespan = "makespan"
+
+
+OBJECTIVES = {
+    Objective.paper: Weights(),
+    Objective.makespan: Weights(
+        makespan=1, sum_end=0, team_size=0, assignment_change=0, time_change=0
+    ),
+}
+"""``makespan``: makespan alone, as PyJobShop minimises it (a replan keeps started work)."""
 
 
 def _fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
@@ -129,6 +145,9 @@ def paper_cmd(
     save_plans: Annotated[
         bool, typer.Option("--save-plans", help="Keep every plan under OUT/plans/.")
     ] = False,
+    objective: Annotated[
+        Objective, typer.Option(help="paper: C_m makespan + C_s sum(end) + C_r team size.")
+    ] = Objective.paper,
     executor: ExecutorOpt = Executor.process,
     ray_address: RayAddressOpt = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
@@ -136,11 +155,15 @@ def paper_cmd(
     """The paper's scenario families (original, window, conflict, replan), seeded."""
     check_address(executor, ray_address)
     main = _solver(solver, "--solver")
+    if objective is Objective.makespan:
+        main = replace(main, measures="makespan")
     other = _solver(compare, "--compare") if compare is not None else None
     if other is not None and other.name == main.name:
         _fail("--compare: choose a solver other than --solver")
     try:
-        options = SolveOptions(time_limit_s=time_limit, workers=workers)
+        options = SolveOptions(
+            time_limit_s=time_limit, workers=workers, weights=OBJECTIVES[objective]
+        )
     except ValidationError as e:
         _fail(f"--time-limit: {e.errors()[0]['msg']}")
     families = FAMILIES if family is Family.all else (family.value,)
@@ -159,6 +182,7 @@ def paper_cmd(
     argv += ["--time-limit", f"{time_limit:g}", "--out", str(out_dir)]
     argv += ["--solver", solver] if solver != "pooled" else []
     argv += ["--compare", compare] if compare else []
+    argv += ["--objective", objective.value] if objective is not Objective.paper else []
     argv += executor_argv(executor, ray_address)
     info = ReportInfo(
         title="The paper's scenario families",
@@ -169,6 +193,7 @@ def paper_cmd(
             "n": n,
             "seed": seed,
             "solver": main.name,
+            "objective": objective.value,
             "compare": other.name if other else "none",
             "CP-SAT workers per solve": workers,
             "time limit (s)": time_limit,
@@ -277,5 +302,6 @@ bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
 bench_app.command("twin")(twin_cmd)
 bench_app.command("ui")(ui_cmd)
+bench_app.command("mqtt")(mqtt_cmd)
 bench_app.command("messages")(messages_cmd)
 bench_app.command("nl", help="Alias of `bench narratives` (issue 4 names it so).")(narratives_cmd)

@@ -6,7 +6,8 @@ instance is a jittered dot (hollow red when not proven optimal), and reference v
 (the paper's mean and max) are black marks. ``gap_plot``: every instance's gap (to the
 known value, or to its own bound) sorted. ``ratio_plot``: one solver's time against
 another's per instance, with the diagonal. Every instance mark has ``class="instance"``
-and a ``<title>`` naming it.
+and a ``<title>`` naming it. ``target_plot``: a bench's headline figures against their
+targets (the twin and UI benches, which measure a few figures, not instances).
 """
 
 from __future__ import annotations
@@ -18,7 +19,17 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
-__all__ = ["GapMark", "Pair", "Point", "Series", "gap_plot", "ratio_plot", "time_plot"]
+__all__ = [
+    "GapMark",
+    "Pair",
+    "Point",
+    "Series",
+    "Target",
+    "gap_plot",
+    "ratio_plot",
+    "target_plot",
+    "time_plot",
+]
 
 COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd")
 FLOOR_S = 1e-3
@@ -317,5 +328,69 @@ def ratio_plot(title: str, x_name: str, y_name: str, pairs: Sequence[Pair]) -> s
     items = [("same optimum", styles[True]), ("not both proven", styles[None])]
     items.append(("optima differ", styles[False]))
     _legend(parts, left, top + side + 60, items)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+@dataclass(frozen=True)
+class Target:
+    """A measured figure and its target; ``value`` None when it was not measured."""
+
+    label: str
+    value: float | None
+    target: float
+    unit: str
+    higher_is_better: bool = False
+
+    @property
+    def met(self) -> bool:
+        if self.value is None:
+            return False
+        return self.value >= self.target if self.higher_is_better else self.value <= self.target
+
+
+def target_plot(title: str, figures: Sequence[Target]) -> str:
+    """One bar per figure, as a share of its target (dashed line = the target).
+
+    Green bars meet their target, red ones miss it; below the target is good for times,
+    above it for rates (``higher_is_better``). Each bar has ``class="figure"``.
+    """
+    left, top, bar_h, gap, plot_w = 70, 44, 18, 30, 420
+    shares = [f.value / f.target for f in figures if f.value is not None and f.target > 0]
+    top_share = max(2.0, math.ceil(max(shares, default=1.0) * 2) / 2)
+    width = left + plot_w + 40
+    height = top + len(figures) * (bar_h + gap) + 40
+
+    def x(share: float) -> float:
+        return left + plot_w * min(share, top_share) / top_share
+
+    parts = _header(width, height, title)
+    bottom = top + len(figures) * (bar_h + gap)
+    k = 0.0
+    while k <= top_share + 1e-9:
+        parts.append(
+            f'<line x1="{x(k):.1f}" y1="{top - 4}" x2="{x(k):.1f}" y2="{bottom}" stroke="#eee"/>'
+            f'<text x="{x(k):.1f}" y="{bottom + 14}" text-anchor="middle">{k:g}x</text>'
+        )
+        k += 0.5
+    for i, f in enumerate(figures):
+        y = top + i * (bar_h + gap) + 14
+        share = f.value / f.target if f.value is not None and f.target > 0 else 0.0
+        color = "#2ca02c" if f.met else "#d62728"
+        shown = "not measured" if f.value is None else f"{f.value:g} {f.unit}"
+        goal = f"{'≥' if f.higher_is_better else '≤'} {f.target:g} {f.unit}"
+        parts.append(
+            f'<text x="{left}" y="{y - 4}">{escape(f.label)}: {escape(shown)} '
+            f"(target {escape(goal)})</text>"
+            f'<rect class="figure" x="{left}" y="{y}" width="{x(share) - left:.1f}" '
+            f'height="{bar_h}" fill="{color}" fill-opacity="0.7">'
+            f"<title>{escape(f.label)}: {escape(shown)}</title></rect>"
+        )
+    parts.append(
+        f'<line x1="{x(1):.1f}" y1="{top - 4}" x2="{x(1):.1f}" y2="{bottom}" stroke="#000" '
+        f'stroke-dasharray="4 2"/><text x="{x(1) + 4:.1f}" y="{top - 8}">target</text>'
+        f'<text x="{left + plot_w / 2:.0f}" y="{bottom + 30}" text-anchor="middle">'
+        "measured / target</text>"
+    )
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

@@ -47,6 +47,7 @@ from pydantic import BaseModel, ConfigDict
 from rich.console import Console
 
 from sitetwin.bench.stats import percentile
+from sitetwin.bench.svg import Target, target_plot
 from sitetwin.domain.catalogue import PAPER_GROUPS, copy_groups, paper_catalogue
 from sitetwin.domain.io import dump_project
 from sitetwin.domain.models import Project
@@ -76,6 +77,7 @@ __all__ = [
     "bench_scenario",
     "markdown",
     "run_twin_bench",
+    "targets_plot",
     "twin_cmd",
     "write_twin_reports",
 ]
@@ -740,10 +742,25 @@ def write_twin_reports(
         "store": result.store,
         "wall_s": result.wall_s,
     }
-    written = [out / "report.json", out / "report.md"]
+    written = [out / "report.json", out / "report.md", out / "targets.svg"]
     written[0].write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
     written[1].write_text(markdown(result, command, machine), encoding="utf-8")
+    written[2].write_text(targets_plot(result.measured()), encoding="utf-8")
     return written
+
+
+def targets_plot(measured: dict[str, float | None]) -> str:
+    """``targets.svg``: the three headline figures against the issue's targets."""
+    labels = {
+        "ingest_events_per_s": ("event ingest", "events/s", True),
+        "sse_p95_ms": ("p95 event → SSE", "ms", False),
+        "api_p95_ms": ("API p95 during replans", "ms", False),
+    }
+    figures = [
+        Target(label, measured.get(key), TARGETS[key], unit, higher)
+        for key, (label, unit, higher) in labels.items()
+    ]
+    return target_plot("The twin under load: figures against targets", figures)
 
 
 # -- the command --------------------------------------------------------------------------

@@ -34,11 +34,20 @@ import typer
 from pydantic import BaseModel, ConfigDict
 
 from sitetwin.bench.stats import percentile
+from sitetwin.bench.svg import Target, target_plot
 
 if TYPE_CHECKING:
     from playwright.sync_api import BrowserContext, Page
 
-__all__ = ["GOALS_MS", "UiBenchConfig", "run_ui_bench", "summary", "ui_cmd", "write_ui_reports"]
+__all__ = [
+    "GOALS_MS",
+    "UiBenchConfig",
+    "run_ui_bench",
+    "summary",
+    "targets_plot",
+    "ui_cmd",
+    "write_ui_reports",
+]
 
 GOALS_MS = {"first_paint": 1000.0, "gantt_300": 1000.0, "sse_to_dom": 100.0}
 LIVE, BIG = "live", "big"
@@ -318,10 +327,21 @@ def markdown(report: dict[str, Any]) -> str:
 
 def write_ui_reports(out: Path, report: dict[str, Any]) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
-    written = [out / "report.json", out / "report.md"]
+    written = [out / "report.json", out / "report.md", out / "targets.svg"]
     written[0].write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
     written[1].write_text(markdown(report), encoding="utf-8")
+    written[2].write_text(targets_plot(report["results"]), encoding="utf-8")
     return written
+
+
+def targets_plot(results: dict[str, Any]) -> str:
+    """``targets.svg``: each measurement's p95 against its goal."""
+    labels = {"first_paint": "first paint", "gantt_300": "Gantt", "sse_to_dom": "SSE → DOM"}
+    figures = [
+        Target(labels[key], row.get("p95"), row["goal_ms"], "ms")
+        for key, row in summary(results).items()
+    ]
+    return target_plot("UI bench: p95 against the goals", figures)
 
 
 def _browser_version() -> str:
