@@ -125,7 +125,7 @@ def test_a_typed_update_is_previewed_then_confirmed_into_a_new_plan(
     card = page.wait_for_selector("#command-preview-card", timeout=20_000)
     assert card is not None
     text = card.inner_text()
-    assert "Sprayer" in text and "2 -> 1" in text, text
+    assert "Sprayer" in text and "2 → 1" in text and "->" not in text, text
     assert page.evaluate("document.activeElement.id") == "command-confirm"
     w.shot("command-preview")
     assert int(page.inner_text("#plan-version").lstrip("v")) == before, "applied too early"
@@ -135,7 +135,7 @@ def test_a_typed_update_is_previewed_then_confirmed_into_a_new_plan(
     assert applied is not None
     result = applied.inner_text()
     assert f"Plan v{before + 1} adopted" in result
-    assert "makespan" in result
+    assert "makespan" in result and "2 → 1" in result and "->" not in result, result
     w.shot("command-applied")
     wait_for(
         lambda: True if page.inner_text("#plan-version") == f"v{before + 1}" else None,
@@ -212,6 +212,8 @@ def test_the_disruptions_panel_marks_a_robot_down_and_repaired(
         30,
         "the breakdown in the list (reported by the fleet)",
     )
+    caption = page.inner_text("#disruptions-list caption")
+    assert re.fullmatch(r"(1 disruption|([2-9]|\d\d+) disruptions), newest first", caption), caption
     w.shot("disruptions-robot-down")
     page.click("#tab-robots")
     row = page.locator("#robot-R1-2")
@@ -441,8 +443,10 @@ def test_a_working_robot_is_drawn_on_the_element_it_builds_and_idle_ones_in_view
     scroller = page.locator(".site-scroll").bounding_box()
     assert svg is not None and scroller is not None
     assert svg["height"] <= scroller["height"], "the whole plan is in view without scrolling"
-    for robot in page.locator("svg.site-svg g.robot").all():
-        b = robot.bounding_box()
+    assert page.locator(".legend li", has_text="material on site").count() == 1
+    lots = wait_for(lambda: page.locator("svg.site-svg g.lot").all() or None, 30, "a lot on site")
+    for thing in [*page.locator("svg.site-svg g.robot").all(), *lots]:
+        b = thing.bounding_box()
         assert (
             b is not None
             and svg["y"] <= b["y"]

@@ -353,7 +353,7 @@ def test_the_preview_lists_the_changes_and_confirms_only_what_can_apply() -> Non
         )
     )
     html = render_preview(ok, "/ui/sites/s")
-    assert "R6 Sprayer robots: 2 -&gt; 1" in html and "(read by rules)" in html
+    assert "R6 Sprayer robots: 2 → 1" in html and "(read by rules)" in html
     assert 'hx-post="/ui/sites/s/interventions/abc123/confirm"' in html
     assert 'id="command-confirm"' in html
     assert not re.search(r'id="command-confirm"[^>]* disabled', html)

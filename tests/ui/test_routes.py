@@ -154,7 +154,7 @@ def test_an_update_is_previewed_and_applied_only_on_confirm(
         content="text=one+of+the+spray+robots+is+down",
         headers=h,
     )
-    assert preview.status_code == 200 and "2 -&gt; 1" in preview.text
+    assert preview.status_code == 200 and "2 → 1" in preview.text
     iid = preview.text.split('data-intervention="')[1].split('"')[0]
     assert handle.site.state.version == version, "nothing is applied before Confirm"
     confirmed = http.post(f"/ui/sites/{SITE}/interventions/{iid}/confirm", headers=h)

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from sitetwin.api.schemas.commands import InterventionPublic
 from sitetwin.api.schemas.plans import PlanVersionPublic
 from sitetwin.ui.diff_view import render_diff
-from sitetwin.ui.fmt import clock
+from sitetwin.ui.fmt import arrows, clock
 from sitetwin.ui.html import Markup, el, join, void
 
 __all__ = [
@@ -85,7 +85,7 @@ def _dismiss() -> Markup:
 
 def _changes(i: InterventionPublic) -> Markup:
     p = i.preview
-    lines = list(p.descriptions) or [c.kind.replace("_", " ") for c in p.changes]
+    lines = [arrows(d) for d in p.descriptions] or [c.kind.replace("_", " ") for c in p.changes]
     if not lines:
         return el("p", "No change could be read from this.", class_="muted")
     quoted = [ev.text for ev in p.evidence] if len(p.evidence) == len(lines) else []
@@ -109,7 +109,10 @@ def render_preview(i: InterventionPublic, site_url: str) -> Markup:
         el(
             "div",
             el("h4", "Questions"),
-            el("ul", [el("li", el("span", "? ", aria_hidden="true"), q) for q in p.questions]),
+            el(
+                "ul",
+                [el("li", el("span", "? ", aria_hidden="true"), arrows(q)) for q in p.questions],
+            ),
             el("p", "Answer by sending a clearer update.", class_="muted"),
             class_="questions",
         )
@@ -173,11 +176,11 @@ def render_confirmed(
             "p",
             el("span", "✓ ", aria_hidden="true"),
             el("strong", "Applied: "),
-            "; ".join(i.preview.descriptions) or i.text,
+            arrows("; ".join(i.preview.descriptions)) or i.text,
         ),
         el(
             "p",
-            f"Plan v{plan.version} adopted at {clock(plan.adopted_hours)} ({plan.reason}).",
+            f"Plan v{plan.version} adopted at {clock(plan.adopted_hours)} ({arrows(plan.reason)}).",
             class_="plan-adopted",
             data_version=plan.version,
         ),

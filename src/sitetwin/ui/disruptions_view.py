@@ -152,7 +152,10 @@ def render_disruption_list(disruptions: Sequence[DisruptionPublic], *, revision:
     heads = ("Site time", "What", "Subject", "Reported by", "Detail")
     return el(
         "table",
-        el("caption", f"{len(disruptions)} disruptions, newest first"),
+        el(
+            "caption",
+            f"{len(disruptions)} disruption{'s' * (len(disruptions) != 1)}, newest first",
+        ),
         el("thead", el("tr", *(el("th", h, scope="col") for h in heads))),
         el("tbody", rows),
         class_="tracker compact",

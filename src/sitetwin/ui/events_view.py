@@ -25,7 +25,7 @@ from sitetwin.twin.events import (
     TaskStarted,
 )
 from sitetwin.ui.diff_view import task_label
-from sitetwin.ui.fmt import MATERIAL_STATUSES, battery, clock, duration
+from sitetwin.ui.fmt import MATERIAL_STATUSES, arrows, battery, clock, duration
 from sitetwin.ui.html import Markup, el, join
 
 __all__ = ["GROUPS", "describe_event", "event_group", "filter_events", "render_events"]
@@ -77,7 +77,7 @@ def describe_event(data: EventData, labels: Mapping[str, str]) -> str:
         case PlanAdopted(version=v, reason=reason, plan=plan, diff=diff):
             moved = len(diff.moved)
             return (
-                f"plan v{v} adopted ({reason}): makespan {duration(plan.makespan_hours)}, "
+                f"plan v{v} adopted ({arrows(reason)}): makespan {duration(plan.makespan_hours)}, "
                 f"{moved} task{'s' * (moved != 1)} moved"
             )
         case ReplanFailed(reason=reason, message=message):
@@ -107,7 +107,7 @@ def describe_event(data: EventData, labels: Mapping[str, str]) -> str:
             return f"{text} (reported by {source})" + (f": {detail}" if detail else "")
         case ChangeApplied(descriptions=descriptions, source=source, changes=changes):
             what = "; ".join(descriptions) or f"{len(changes)} change(s)"
-            return f"change applied ({source}): {what}"
+            return f"change applied ({source}): {arrows(what)}"
         case InterventionReceived(text=text, preview=preview):
             n = len(preview.changes)
             asks = f", {len(preview.questions)} question(s)" if preview.questions else ""

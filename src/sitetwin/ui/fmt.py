@@ -15,6 +15,7 @@ __all__ = [
     "MATERIAL_STATUSES",
     "ROBOT_STATUSES",
     "TASK_STATUSES",
+    "arrows",
     "battery",
     "clock",
     "duration",
@@ -23,6 +24,13 @@ __all__ = [
 ]
 
 DASH = "\u2013"
+
+
+def arrows(text: str) -> str:
+    """``R6 Sprayer robots: 1 -> 0`` as people write it: ``1 → 0`` (the change vocabulary
+    keeps ASCII for logs and JSON; the page reads better with the arrow)."""
+    return text.replace(" -> ", " \u2192 ")
+
 
 TASK_STATUSES: dict[str, tuple[str, str]] = {
     "uninitiated": ("○", "uninitiated"),

@@ -16,7 +16,7 @@ from sitetwin.api.schemas.plans import ActualBar, GanttPublic, PlanSummary
 from sitetwin.plan.gantt import Bar, Lane
 from sitetwin.twin.diff import PlanDiff, Window
 from sitetwin.ui.diff_view import render_diff, task_label
-from sitetwin.ui.fmt import clock, duration
+from sitetwin.ui.fmt import arrows, clock, duration
 from sitetwin.ui.html import Markup, el, join
 
 __all__ = [
@@ -375,7 +375,7 @@ def render_gantt_controls(
         version_opts.append(
             el(
                 "option",
-                f"v{v.version} · {clock(v.adopted_hours)} · {v.reason} · "
+                f"v{v.version} · {clock(v.adopted_hours)} · {arrows(v.reason)} · "
                 f"{duration(v.makespan_hours)}",
                 value=str(v.version),
                 selected=selected == v.version,
@@ -423,7 +423,7 @@ def render_gantt_panel(
     current = next((v for v in versions if v.version == g.version), None)
     heading = f"Plan v{g.version} of {len(versions)}"
     if current is not None:
-        heading += f" · adopted {clock(current.adopted_hours)} · {current.reason}"
+        heading += f" · adopted {clock(current.adopted_hours)} · {arrows(current.reason)}"
     chain = " → ".join(g.critical_path)
     diff_part: Markup | None = None
     if opts.compare is not None:

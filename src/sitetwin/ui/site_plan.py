@@ -44,7 +44,7 @@ BAND_ROW = 30.0
 BAND_STEP = 92.0
 NEAR = 20.0
 """Metres beyond a building's plan that a position may lie and still be drawn to scale."""
-LOT_STEP = 10.0
+LOT_STEP = 13.0
 _DROPPED = re.compile(r"\(\s*(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)\s*\)")
 
 
@@ -178,7 +178,7 @@ def _lots(f: _Frame, placed: Sequence[MaterialPublic], at: Mapping[str, Point]) 
                 el(
                     "g",
                     el("title", f"{m.name or m.id}: on site at {m.location}"),
-                    el("rect", x=x - 4 + i * LOT_STEP, y=y - 4, width="8", height="8"),
+                    el("rect", x=x - 5 + i * LOT_STEP, y=y - 5, width="10", height="10"),
                     class_="lot",
                     data_material=m.id,
                     data_x=spot[0],
@@ -383,6 +383,7 @@ def _legend() -> Markup:
         ("sw-robot-idle", "○ robot idle / charging"),
         ("sw-robot-alert", "▲ robot offline / error"),
         ("sw-cargo", "▪ material carried"),
+        ("sw-lot", "▣ material on site"),
     ]
     return el(
         "ul",
