@@ -34,6 +34,8 @@ __all__ = [
 COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd")
 FLOOR_S = 1e-3
 """Times below a millisecond are drawn at a millisecond."""
+MAX_SHARE = 3.0
+"""A target plot's axis ends at three times the target."""
 
 
 @dataclass(frozen=True)
@@ -287,7 +289,7 @@ def ratio_plot(title: str, x_name: str, y_name: str, pairs: Sequence[Pair]) -> s
     lo = math.floor(math.log10(min(times, default=FLOOR_S)))
     hi = max(math.ceil(math.log10(max(times, default=1.0))), lo + 1)
     left, top, side = 70, 40, 340
-    width, height = left + side + 40, top + side + 80
+    width, height = max(left + side + 40, 8 * len(title) + 80), top + side + 80
 
     def pos(seconds: float) -> float:
         return side * (math.log10(max(seconds, FLOOR_S)) - lo) / (hi - lo)
@@ -353,11 +355,12 @@ def target_plot(title: str, figures: Sequence[Target]) -> str:
     """One bar per figure, as a share of its target (dashed line = the target).
 
     Green bars meet their target, red ones miss it; below the target is good for times,
-    above it for rates (``higher_is_better``). Each bar has ``class="figure"``.
+    above it for rates (``higher_is_better``). Bars beyond ``MAX_SHARE`` times the target
+    are cut at the edge (the label has the value). Each bar has ``class="figure"``.
     """
     left, top, bar_h, gap, plot_w = 70, 44, 18, 30, 420
     shares = [f.value / f.target for f in figures if f.value is not None and f.target > 0]
-    top_share = max(2.0, math.ceil(max(shares, default=1.0) * 2) / 2)
+    top_share = min(max(2.0, math.ceil(max(shares, default=1.0) * 2) / 2), MAX_SHARE)
     width = left + plot_w + 40
     height = top + len(figures) * (bar_h + gap) + 40
 
@@ -366,13 +369,12 @@ def target_plot(title: str, figures: Sequence[Target]) -> str:
 
     parts = _header(width, height, title)
     bottom = top + len(figures) * (bar_h + gap)
-    k = 0.0
-    while k <= top_share + 1e-9:
+    for k in range(int(top_share / 0.5) + 1):
         parts.append(
-            f'<line x1="{x(k):.1f}" y1="{top - 4}" x2="{x(k):.1f}" y2="{bottom}" stroke="#eee"/>'
-            f'<text x="{x(k):.1f}" y="{bottom + 14}" text-anchor="middle">{k:g}x</text>'
+            f'<line x1="{x(k / 2):.1f}" y1="{top - 4}" x2="{x(k / 2):.1f}" y2="{bottom}" '
+            f'stroke="#eee"/><text x="{x(k / 2):.1f}" y="{bottom + 14}" '
+            f'text-anchor="middle">{k / 2:g}x</text>'
         )
-        k += 0.5
     for i, f in enumerate(figures):
         y = top + i * (bar_h + gap) + 14
         share = f.value / f.target if f.value is not None and f.target > 0 else 0.0
