@@ -32,7 +32,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|(?:was|were|has\s+been|have\s+been|got|is|are|being)\s+(?:removed|taken\s+away"
             r"|taken\s+off\s+site|withdrawn|reassigned|sent\s+(?:away|back|elsewhere"
             r"|to\s+another\s+site)|recalled|stolen|decommissioned)"
-            r"|(?:leaving|left|leave)\s+the\s+site|lose|losing|crashed|tipped\s+over|fell\s+over)\b"
+            r"|(?:leaving|left|leave)\s+the\s+site|lose|losing|crashed|tipped\s+over|fell\s+over"
+            r"|back\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier|factory))\b"
         ),
     ),
     Spec(
@@ -67,7 +68,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
     Spec(
         Kind.ROBOT_BACK,
         pattern(
-            r"\b(?:back(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
+            r"\b(?:back(?!\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier"
+            r"|factory))(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
             r"|in\s+operation))?(?!\s+(?:in|within|after|by|at|around)\s)|repaired|fixed|working\s+again|running\s+again|(?<!acting\s)up\s+again"
             r"|online\s+again|operational(?:\s+again)?|recharged|charged\s+(?:again|up)"
             r"|fully\s+charged|available\s+again|returned|restored|up\s+and\s+running"

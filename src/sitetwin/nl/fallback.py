@@ -22,9 +22,11 @@ from sitetwin.nl.mentions import RobotMention, TaskMention
 from sitetwin.nl.numbers import (
     DURATION,
     FACTOR,
+    NUMBER,
     TIMEPOINT,
     parse_duration,
     parse_factor,
+    parse_number,
     parse_timepoint,
 )
 from sitetwin.nl.text import Token, stem, tokenize
@@ -45,7 +47,7 @@ _CLASSES: dict[str, str] = {
     "start": "start starts starting begin begins kick earliest from before b4 until till "
     "after commence",
     "order": "before b4 after until till once following first then prior precede precedes "
-    "wait waits waiting depend depends dependent prerequisite ahead sequence",
+    "wait waits waiting depend depends dependent prerequisite sequence",
     "together": "same parallel together overlap overlapping simultaneous simultaneously "
     "concurrent concurrently apart clash clashing alongside",
     "sharing": "separate separately share shares sharing shared",
@@ -97,6 +99,12 @@ _WISH = re.compile(
     r"|could|should|would|hope|hoping|maybe|might|asked)\b"
 )
 _HERE = re.compile(r"\b(?:here|arrived|on\s+site|today|delivered|this\s+morning|just)\b")
+_FEWER = re.compile(rf"\b(?P<n>{NUMBER})\s+(?:fewer|less)\b")
+_LINKED = re.compile(
+    r"\b(?:no\s+longer|not|aren't|isn't)\s+(?:\w+\s+)?(?:linked|tied|connected|coupled|dependent)"
+    r"|\bindependent(?:ly)?\b"
+)
+_GO_AHEAD = re.compile(r"\b(?:may|can|could)\s+(?:now\s+)?(?:go\s+ahead|start|begin|proceed|run)\b")
 _B4 = re.compile(r"\bb4\b")
 _FINE = re.compile(
     r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?)|on\s+(?:time|track"
@@ -163,6 +171,10 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
         return [Cue(Kind.ROBOT_DOWN, start + m.start(), start + m.end())]
     if (m2 := _BACK_UP.search(body)) and "down" not in words:
         return [Cue(Kind.ROBOT_BACK, start + m2.start(), start + m2.end())]
+    if m3 := _FEWER.search(body):  # "we have two fewer sprayers"
+        n = parse_number(m3.group("n"))
+        if n is not None and n >= 1 and n == int(n):
+            return [Cue(Kind.ROBOT_DOWN, start + m3.start(), start + m3.end(), float(n))]
     for name, kind in (("down", Kind.ROBOT_DOWN), ("back", Kind.ROBOT_BACK)):
         if name in words and not (name == "down" and "back" in words):
             tok = words[name][0]
@@ -188,6 +200,8 @@ def _pair_cues(
         release = bool(re.search(r"\b(?:again|now\s+can|can\s+now|fine|ok|okay)\b", body))
         kind = Kind.CONFLICT_REMOVE if release and not _NEGATION.search(body) else Kind.CONFLICT_ADD
         return [Cue(kind, tok.start, tok.end)]
+    if link := _LINKED.search(body):  # "X and Y are no longer linked"
+        return [Cue(Kind.DEP_REMOVE_PAIR, start + link.start(), start + link.end())]
     if "order" not in words:
         if "sharing" in words:  # "share a crane": one at a time
             tok = words["sharing"][0]
@@ -198,6 +212,9 @@ def _pair_cues(
     release = bool(_RELEASE.search(body)) or bool(
         re.search(r"\b(?:doesn't|don't|does\s+not|do\s+not|needn't)\s+(?:need|have)\b", body)
     )
+    ahead = _GO_AHEAD.search(text, start, tok.start)  # "X may now go ahead before Y is done"
+    if ahead and stem(w) in {"befor", "before"} and not _NEGATION.search(body):
+        return [Cue(Kind.DEP_REMOVE, tok.start, tok.end)]
     kind = Kind.DEP_REMOVE if release else Kind.DEP_ADD
     left = [m for m in tasks if m.end <= tok.start]
     if not left:  # "once the wiring is done, paint": the first named is the predecessor

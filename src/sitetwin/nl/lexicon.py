@@ -71,7 +71,10 @@ CAPABILITY_SYNONYMS: tuple[tuple[frozenset[str], tuple[str, ...]], ...] = tuple(
             "precise precision fine",
             "precise,precision,fine,fine movement,delicate,accurate,dexterous,exact",
         ),
-        ("normal standard regular", "normal,standard,regular,ordinary,basic,simple"),
+        (
+            "normal standard regular",
+            "normal,standard,regular,ordinary,basic,simple,plain,parallel,plain parallel",
+        ),
         ("suction vacuum", "suction,vacuum,suction cup,suction cups,suction based"),
         ("spray sprayer paint", "spray,sprayer,spraying,paint,painting,painter,spray gun"),
         (

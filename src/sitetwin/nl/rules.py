@@ -285,7 +285,8 @@ class _Reader:
             if not (tasks or robots):
                 continue
             piece = Clause(s, e, self.text[s:e], c.sentence, c.question)
-            self._guess(views, i, _ClauseView(piece, tasks, robots, [], False), history, None)
+            piece_view = _ClauseView(piece, tasks, robots, [], False)
+            self._guess(views, i, piece_view, history, None, since=before)
 
     def _guess(
         self,
@@ -294,7 +295,13 @@ class _Reader:
         view: _ClauseView,
         history: list[TaskMention],
         before: int | None,
+        since: int | None = None,
     ) -> None:
+        """Read ``view`` with fallback cues; keep what they say only if it is a change.
+
+        ``before``: replace what the clause said from there (questions only) if they do;
+        ``since``: the clause's own drafts from there, which a piece must not repeat.
+        """
         c = view.clause
         cues = fallback_cues(self.text, c.start, c.end, view.tasks, view.robots)
         if not cues:
@@ -311,7 +318,8 @@ class _Reader:
             *views[i + 1 :],
         ]
         self._clause(trial, i, history)
-        said = {_same(d.change) for d in self.out[:mark] if isinstance(d, Draft)}
+        own = self.out[since:mark] if since is not None else []
+        said = {_same(d.change) for d in own if isinstance(d, Draft)}
         self.out[mark:] = [
             d for d in self.out[mark:] if not (isinstance(d, Draft) and _same(d.change) in said)
         ]
@@ -402,6 +410,8 @@ class _Reader:
             self.linker.work(t, clause.start, m)
             for m in self.linker.tasks(t, clause.start, clause.end, masked)
         ]
+        if any(not self._bare_verb(m) for m in tasks):  # "the start of X has *moved* 3 h later"
+            tasks = [m for m in tasks if not self._bare_verb(m)]
         cues = [
             c
             for c in find_cues(t, clause.start, clause.end)
@@ -514,6 +524,16 @@ class _Reader:
         conf *= min(m.confidence for m in group) * (CARRIED if carried else 1.0)
         for tid in targets:
             self._subject_change(cue, tid, span, conf)
+
+    def _bare_verb(self, m: TaskMention) -> bool:
+        """An ambiguous mention that is one past-tense task verb ("moved", "delivered")."""
+        said = self.text[m.start : m.end]
+        return (
+            m.ambiguous
+            and bool(m.words)
+            and m.words <= self._verb_canons
+            and (" " not in said and said.endswith(("ed", "ght")))
+        )
 
     def _names_work(self, m: TaskMention) -> bool:
         """ "The ductwork", "the paint job", "the conduit crew": the work, not the thing."""
@@ -664,6 +684,9 @@ class _Reader:
         conf: float,
     ) -> None:
         mentions = [m for m in view.tasks if m.start >= lo and m.end <= hi]
+        heads = [m for m in mentions if not m.modifier]  # "framing *for the ducts*" is one name
+        if cue.guessed and sum(max(1, len(m.targets)) for m in heads) >= 2:
+            mentions = heads
         if sum(max(1, len(m.targets)) for m in mentions) < 2 and prev is not None and not prev.cues:
             mentions = [*prev.tasks, *mentions]
         if not mentions or sum(max(1, len(m.targets)) for m in mentions) < 2:
@@ -767,6 +790,8 @@ class _Reader:
             n = count.n
         if part := _PART_OF.search(self.text, 0, mention.start):  # "one of the two sprayers"
             n = int(parse_number(part.group("n")) or 1)
+        if cue.guessed and cue.value:  # "two fewer sprayers": the count is the cue's
+            n = int(cue.value)
         if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
         if cue.kind is Kind.ROBOT_BACK:

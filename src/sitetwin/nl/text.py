@@ -18,13 +18,26 @@ _DASHES = str.maketrans({"\u2013": "-", "\u2014": "-", "\u2010": "-", "\u2011": 
 _WORD_RE = re.compile(r"[^\W\d_]+|\d+(?:\.\d+)?")
 
 
+_PHRASES = {
+    "putting in": "installing",
+    "puts in": "install",
+    "put in": "instal",
+    "walk-through": "walkthrough ",
+    "walk through": "walkthrough ",
+    "drop-off": "dropoff ",
+    "b/c": "bc ",
+}
+"""Two-word names of one thing, rewritten to the one word at the same length."""
+_PHRASE_RE = re.compile(r"\b(?:" + "|".join(re.escape(p) for p in _PHRASES) + r")(?![\w])")
+
+
 def normalise(text: str) -> str:
     """Lower case, straight quotes and plain dashes, with exactly the length of ``text``."""
     out = []
     for ch in text.translate(_SAME_LENGTH).translate(_DASHES):
         low = ch.lower()
         out.append(low if len(low) == 1 else ch)
-    return "".join(out)
+    return _PHRASE_RE.sub(lambda m: _PHRASES[m.group()], "".join(out))
 
 
 @dataclass(frozen=True, slots=True)
