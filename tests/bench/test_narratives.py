@@ -204,3 +204,52 @@ def test_the_command_refuses_bad_input(tmp_path: Path) -> None:
     )
     assert no_key.exit_code == 2
     assert "no API key for anthropic" in no_key.output
+
+
+# --------------------------------------------------------------- bench messages
+
+
+def test_messages_fold_robot_downs_into_the_type_count() -> None:
+    from sitetwin.bench.narratives.messages import paper_keys
+    from sitetwin.changes import RobotDown, RobotUp
+    from sitetwin.domain import paper_case_study
+
+    p = paper_case_study()
+    down = paper_keys([RobotDown(robot="R1-1")], p)
+    assert down == paper_keys([RobotCount(robot_type="R1", delta=-1)], p) == ((4, "R1", -1),)
+    assert paper_keys([RobotDown(robot="R1-1"), RobotUp(robot="R1-2")], p) == ()
+
+
+def test_bench_messages_scores_a_corpus_and_lists_the_misses(tmp_path: Path) -> None:
+    corpus = tmp_path / "c.jsonl"
+    lines = [
+        {"id": "ok", "project": "case", "text": "painting takes 2 hours", "expected": [
+            {"kind": "duration", "task": "T13", "hours": 2}]},
+        {"id": "down", "project": "case", "text": "R1-1 is down", "expected": [
+            {"kind": "robot_count", "robot_type": "R1", "delta": -1}]},
+        {"id": "miss", "project": "case", "text": "hello there", "expected": [
+            {"kind": "duration", "task": "T6", "hours": 1}]},
+    ]  # fmt: skip
+    corpus.write_text("\n".join(json.dumps(x) for x in lines) + "\n", encoding="utf-8")
+    out = tmp_path / "out"
+    result = CliRunner().invoke(bench_app, ["messages", str(corpus), "--out", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.output)
+    assert summary["n"] == 3 and summary["misses"] == ["miss"]
+    assert summary["correct_rate"] == pytest.approx(2 / 3)
+    report = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    assert [m["id"] for m in report["misses"]] == ["miss"]
+    assert "miss" in (out / "report.md").read_text(encoding="utf-8")
+
+
+def test_bench_messages_refuses_a_bad_corpus(tmp_path: Path) -> None:
+    corpus = tmp_path / "bad.jsonl"
+    corpus.write_text('{"id": 1}\n', encoding="utf-8")
+    result = CliRunner().invoke(bench_app, ["messages", str(corpus), "--out", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "not a message line" in result.output
+
+
+def test_bench_nl_is_an_alias_of_narratives() -> None:
+    result = CliRunner().invoke(bench_app, ["nl", "--help"])
+    assert result.exit_code == 0 and "--templates" in result.output

@@ -10,7 +10,7 @@ import re
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import partial
+from functools import cached_property, partial
 
 from rapidfuzz import fuzz, process
 
@@ -222,7 +222,7 @@ class LinkIndex:
         """One id per catalogue task: the original, or the first copy if it has none."""
         return [g.members[0] for g in self._groups.values()]
 
-    @property
+    @cached_property
     def verb_canons(self) -> frozenset[str]:
         """First words of task names that are verbs: "install", not the "duct" of "Duct
         Structural Framing" (a word that also ends a name elsewhere is a noun)."""

@@ -1,0 +1,84 @@
+"""Two hand-written corpora by authors who never saw the rules (emails and minutes in
+``messages_a``; terse texts, typos and voice notes in ``messages_b``), read as the paper
+scores: robot down/up count as their type's number change of -1/+1.
+
+The messages the rules still get wrong are listed in ``MISSES`` and marked as strict
+expected failures, so a fix shows up as an unexpected pass and the list must shrink.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from sitetwin.bench.narratives.messages import (
+    Message,
+    load_messages,
+    paper_keys,
+    project_for,
+)
+from sitetwin.nl import interpret
+
+DATA = Path(__file__).parent / "data"
+MESSAGES = [m for f in ("messages_a.jsonl", "messages_b.jsonl") for m in load_messages(DATA / f)]
+MISSES = frozenset(
+    [
+        "a-0012",
+        "a-0017",
+        "a-0019",
+        "a-0023",
+        "a-0030",
+        "a-0035",
+        "a-0044",
+        "a-0047",
+        "a-0051",
+        "a-0062",
+        "a-0065",
+        "a-0067",
+        "a-0070",
+        "a-0080",
+        "a-0083",
+        "a-0084",
+        "a-0086",
+        "a-0097",
+        "a-0100",
+        "a-0110",
+        "b-0016",
+        "b-0022",
+        "b-0032",
+        "b-0038",
+        "b-0042",
+        "b-0044",
+        "b-0048",
+        "b-0049",
+        "b-0053",
+        "b-0058",
+        "b-0059",
+        "b-0063",
+        "b-0069",
+        "b-0072",
+        "b-0077",
+        "b-0082",
+    ]
+)
+
+
+def _case(m: Message) -> object:
+    marks = [pytest.mark.xfail(strict=True, reason="not read right yet")] if m.id in MISSES else []
+    return pytest.param(m, id=m.id, marks=marks)
+
+
+@pytest.mark.parametrize("message", [_case(m) for m in MESSAGES])
+def test_corpus_message(message: Message) -> None:
+    project = project_for(message)
+    result = interpret(message.text, project)
+    got = Counter(paper_keys(result.change_list, project))
+    assert got == Counter(paper_keys(message.expected, project)), result.questions
+
+
+def test_corpora_are_whole() -> None:
+    assert len(MESSAGES) == 220
+    assert len({m.id for m in MESSAGES}) == len(MESSAGES)
+    assert {m.id for m in MESSAGES} >= MISSES
