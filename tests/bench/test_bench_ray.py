@@ -81,3 +81,13 @@ def test_the_cli_starts_without_ray_or_pyjobshop() -> None:
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert proc.stdout.strip() == "[]"
+
+
+def test_an_unreachable_cluster_is_a_clear_error_not_a_hang(tmp_path: Path) -> None:
+    """Port 1 on this host has no listener: refused at once instead of Ray's minutes of retries."""
+    args = [*PAPER, "--executor", "ray", "--ray-address", "127.0.0.1:1", "--out", str(tmp_path)]
+    sitetwin = Path(sys.executable).parent / "sitetwin"
+    proc = subprocess.run([str(sitetwin), *args], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert "error: cannot reach the Ray cluster at 127.0.0.1:1" in proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import socket
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from typing import TYPE_CHECKING, Any
@@ -41,12 +42,33 @@ def run_in_processes(cases: Sequence[Case], config: RunConfig, run: RunFn, done:
             raise
 
 
+PROBE_S = 5.0
+"""How long a cluster's address may take to accept a TCP connection before we give up."""
+
+
+def _probe(address: str) -> None:
+    """Fail fast on an address nothing listens on (Ray itself retries for minutes).
+
+    ``host:port`` and ``ray://host:port`` are probed; ``auto`` and the like are left to Ray.
+    """
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_S).close()
+    except OSError as e:
+        raise ConnectionError(f"cannot reach the Ray cluster at {address}: {e}") from None
+
+
 def _connect(address: str | None, jobs: int) -> bool:
     """Connect to ``address`` or start a local Ray; True if this call started it."""
     import ray
 
     if ray.is_initialized():
         return False
+    if address is not None:
+        _probe(address)
     common: dict[str, Any] = {"logging_level": logging.WARNING, "log_to_driver": False}
     try:
         if address is not None:
