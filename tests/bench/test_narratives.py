@@ -141,12 +141,13 @@ def test_reports_with_the_rules(tmp_path: Path) -> None:
     assert data["backend"] == "rules"
     assert data["paper"]["gpt-4.1"]["correct_rate"] == 97.6
     tuned = data["sets"]["tuned"]
-    assert len(tuned["narratives"]) == 25
+    assert tuned["n"] == 25
     assert set(tuned["groups"]) == {"1", "2", "3", "4", "5"}
-    first = tuned["narratives"][0]
-    assert {"id", "text", "gold", "predicted", "described", "questions", "correct", "ms"} <= set(
-        first
-    )
+    misses = [m for s in data["sets"].values() for m in s["misses"]]
+    assert all(not m["correct"] for m in misses)
+    for m in misses[:1]:
+        keys = {"id", "text", "gold", "predicted", "described", "questions", "correct", "ms"}
+        assert keys <= set(m)
     md = (tmp_path / "report.md").read_text()
     assert "| gpt-4.1 (paper) | paper's 500 | 99.8% | 99.2% | 97.6% |" in md
     assert "| claude-haiku (paper) | paper's 500 | 96.2% | 74.9% | 45.4% |" in md

@@ -46,11 +46,11 @@ _CLASSES: dict[str, str] = {
     "deadline": "by finish finished done complete completed deadline latest ready wrapped end",
     "start": "start starts starting begin begins kick earliest from before b4 until till "
     "after commence",
-    "order": "before b4 after until till once following first then prior precede precedes "
+    "order": "before b4 after until till once first then prior precede precedes "
     "wait waits waiting depend depends dependent prerequisite sequence",
     "together": "same parallel together overlap overlapping simultaneous simultaneously "
     "concurrent concurrently apart clash clashing alongside",
-    "sharing": "separate separately share shares sharing shared",
+    "sharing": "share shares sharing shared",
     "down": "down broken broke dead offline fault faulty failed failure lost fewer removed "
     "withdrawn out depot workshop repair maintenance battery flat died crashed unavailable "
     "missing gone calibration charging service servicing tyre tire puncture "
@@ -219,6 +219,8 @@ def _pair_cues(
     left = [m for m in tasks if m.end <= tok.start]
     if not left:  # "once the wiring is done, paint": the first named is the predecessor
         first = min(tasks, key=lambda m: m.start)
+        if first.start - tok.end > 6:  # "after a walk-round with the subs, we found ..."
+            return []
         return [Cue(kind, first.end, first.end, pred_first=True)]
     negated = bool(_NEGATION.search(text[start : tok.start])) or bool(
         re.search(r"\b(?:can't|cannot|cant|mustn't|nobody|no\s+one)\b", text[start : tok.start])

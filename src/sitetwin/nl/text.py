@@ -22,8 +22,6 @@ _PHRASES = {
     "putting in": "installing",
     "puts in": "install",
     "put in": "instal",
-    "walk-through": "walkthrough ",
-    "walk through": "walkthrough ",
     "drop-off": "dropoff ",
     "b/c": "bc ",
 }

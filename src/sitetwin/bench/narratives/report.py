@@ -246,7 +246,11 @@ def bars(scores: Mapping[str, Score]) -> str:
 def write_reports(
     out_dir: Path, info: RunInfo, results: Mapping[str, list[Result]], project: Project
 ) -> tuple[dict[str, Score], list[Path]]:
-    """Score each template set and write the three files; returns the scores and the paths."""
+    """Score each template set and write the three files; returns the scores and the paths.
+
+    ``report.json`` lists only the narratives not fully right (the rest are the generator's,
+    reproducible from the seed), so it stays small.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     scores = {name: score([r.outcome for r in rs]) for name, rs in results.items()}
     data = {
@@ -263,7 +267,11 @@ def write_reports(
             for m, v in PAPER_LLM_RESULTS.items()
         },
         "sets": {
-            name: {**_score_json(scores[name]), "narratives": [_record(r, project) for r in rs]}
+            name: {
+                **_score_json(scores[name]),
+                "n": len(rs),
+                "misses": [_record(r, project) for r in rs if not r.outcome.correct],
+            }
             for name, rs in results.items()
         },
     }
