@@ -421,10 +421,18 @@ MARKERS_ON_THEIR_WORK = """() => {
 
 
 def test_a_working_robot_is_drawn_on_the_element_it_builds_and_idle_ones_in_view(
-    bim_served: tuple[LiveServer, dict[Role, str]], open_page: OpenPage
+    tmp_path: Path, open_page: OpenPage
 ) -> None:
-    server, tokens = bim_served
+    """A site of its own, just started: robots are at work and lots on site while it looks
+    (the module's BIM site may have finished by the time this test runs)."""
+    server, tokens = serve(tmp_path / "ui.db", [bim_site(BIM, CALM_SPEED * 2, tmp_path)])
     w = open_page()
+    with server:
+        _check_site_frame(server, tokens, w)
+        w.page.close()  # before the server goes: its live requests would fail
+
+
+def _check_site_frame(server: LiveServer, tokens: dict[Role, str], w: Watched) -> None:
     page = w.page
     sign_in(w, server.url, tokens[Role.VIEWER], BIM)
     page.click("#tab-site")
