@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from functools import partial
+from importlib.util import find_spec
 from itertools import combinations
 from pathlib import Path
 
@@ -133,3 +134,26 @@ def test_with_our_objective_set_to_makespan_the_comparison_is_strict(tmp_path: P
         assert row["objective"] == row["makespan"] == row["other_objective"], row["name"]
         assert row["objectives_agree"] is True
     assert "compared on makespan" not in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize(
+    ("missing", "args"),
+    [
+        ("pyjobshop", ["paper", "--n", "1", "--compare", "pyjobshop"]),
+        ("pyjobshop", ["psplib", "--compare", "pyjobshop"]),
+        ("ray", ["paper", "--n", "1", "--executor", "ray"]),
+    ],
+)
+def test_a_missing_optional_dependency_is_a_usage_error(
+    root: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, missing: str, args: list[str]
+) -> None:
+    monkeypatch.setattr(
+        "sitetwin.bench.options.find_spec",
+        lambda name: None if name == missing else find_spec(name),
+    )
+    data = ["--data", str(root)] if args[0] == "psplib" else []
+    argv = ["bench", *args, *data, "--out", str(tmp_path / "out")]
+    result = CliRunner().invoke(app, argv, env={"COLUMNS": "200"})
+    assert result.exit_code == 2, result.output
+    assert f"pip install 'sitetwin[{missing}]'" in result.output
+    assert not (tmp_path / "out").exists(), "nothing ran"

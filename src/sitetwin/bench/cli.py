@@ -29,6 +29,7 @@ from sitetwin.bench.options import (
     check_address,
     executor_argv,
     executor_settings,
+    require,
 )
 from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
 from sitetwin.bench.report import ReportInfo, write_reports
@@ -153,6 +154,8 @@ def paper_cmd(
 ) -> None:
     """The paper's scenario families (original, window, conflict, replan), seeded."""
     check_address(executor, ray_address)
+    if "pyjobshop" in (solver, compare):
+        require("pyjobshop", "pyjobshop", "--compare" if compare == "pyjobshop" else "--solver")
     main = _solver(solver, "--solver")
     if objective is Objective.makespan:
         main = replace(main, measures="makespan")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from enum import StrEnum
+from importlib.util import find_spec
 from typing import Annotated
 
 import typer
@@ -14,6 +15,7 @@ __all__ = [
     "check_address",
     "executor_argv",
     "executor_settings",
+    "require",
 ]
 
 
@@ -34,10 +36,21 @@ RayAddressOpt = Annotated[
 ]
 
 
+def require(module: str, extra: str, option: str) -> None:
+    """A usage error (exit 2) if an optional dependency an option needs is not installed."""
+    if find_spec(module) is None:
+        raise typer.BadParameter(
+            f"needs {module}, which is not installed: pip install 'sitetwin[{extra}]'",
+            param_hint=option,
+        )
+
+
 def check_address(executor: Executor, address: str | None) -> None:
-    """``--ray-address`` only means something with ``--executor ray``."""
+    """``--ray-address`` only means something with ``--executor ray``, which needs Ray."""
     if address is not None and executor is not Executor.ray:
         raise typer.BadParameter("--ray-address needs --executor ray", param_hint="--ray-address")
+    if executor is Executor.ray:
+        require("ray", "ray", "--executor")
 
 
 def executor_argv(executor: Executor, address: str | None) -> list[str]:

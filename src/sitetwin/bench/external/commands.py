@@ -36,6 +36,7 @@ from sitetwin.bench.options import (
     check_address,
     executor_argv,
     executor_settings,
+    require,
 )
 from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.bench.solvers import pooled, pyjobshop, pyjobshop_rcpsp
@@ -205,6 +206,8 @@ def psplib_cmd(
     as_json: JsonOpt = False,
 ) -> None:
     """PSPLIB J30 (480 RCPSP instances): gap to the proven optimum of each."""
+    if compare is not None:
+        require("pyjobshop", "pyjobshop", "--compare")
     root = _root(data)
     try:
         cases = _pick(psplib_cases(root), first, sample, seed)
