@@ -21,6 +21,7 @@ from rich.table import Table
 from sitetwin.bench.external.commands import fjsp_cmd, mspsp_cmd, psplib_cmd
 from sitetwin.bench.harness import Outcome, RunConfig, Solver, run_cases
 from sitetwin.bench.machine import machine_info
+from sitetwin.bench.mqtt import mqtt_cmd
 from sitetwin.bench.narratives.messages_cli import messages_cmd
 from sitetwin.bench.options import (
     Executor,
@@ -304,5 +305,6 @@ bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
 bench_app.command("twin")(twin_cmd)
 bench_app.command("ui")(ui_cmd)
+bench_app.command("mqtt")(mqtt_cmd)
 bench_app.command("messages")(messages_cmd)
 bench_app.command("nl", help="Alias of `bench narratives` (issue 4 names it so).")(narratives_cmd)

@@ -14,7 +14,7 @@ robot types in a separate process. Modules, one job each:
 """
 
 from sitetwin.fleet.vda5050.actions import BUILTIN_RULES, WORK_ACTION
-from sitetwin.fleet.vda5050.adapter import AdapterStats, VdaAdapter
+from sitetwin.fleet.vda5050.adapter import AdapterStats, OrderAck, VdaAdapter
 from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
 from sitetwin.fleet.vda5050.factory import make_adapter
 from sitetwin.fleet.vda5050.fleetfile import (
@@ -39,6 +39,7 @@ __all__ = [
     "BrokerSettings",
     "FleetFile",
     "MessageError",
+    "OrderAck",
     "TlsSettings",
     "Topic",
     "VdaAdapter",

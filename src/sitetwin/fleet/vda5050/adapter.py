@@ -16,6 +16,10 @@ reports, a ``RobotStateReport`` when status, pause or task change, or position/b
 message for ``silence_timeout_s`` mark the robot offline, and fail the task it was running
 (after ``offline_grace_s`` for a broken connection: a broker restart breaks them all).
 
+Each order update a vehicle's state confirms is counted (``stats.orders_acked``) and, when
+``on_order_ack`` is set, passed to it as an ``OrderAck``: from the update's first send to the end
+of handling the confirming state — what ``sitetwin bench mqtt`` measures.
+
 Report keys are derived from what they say (``vda:T7#1:finished``), so the same fact seen
 again after a reconnect or a restart is one report to the twin.
 """
@@ -28,7 +32,7 @@ import json
 import logging
 import time
 from collections import deque
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -62,12 +66,12 @@ from sitetwin.fleet.vda5050.messages import (
     parse_state,
 )
 from sitetwin.fleet.vda5050.orders import StartNode, build_route, order_body
-from sitetwin.fleet.vda5050.schema import check_message, message_errors
+from sitetwin.fleet.vda5050.schema import check_message, message_errors, prepare
 from sitetwin.fleet.vda5050.settings import VdaSettings
 from sitetwin.fleet.vda5050.team import Member, Team, TeamEvent
 from sitetwin.fleet.vda5050.topics import Topic, VehicleId, parse_topic, subscription, topic_name
 
-__all__ = ["AdapterStats", "VdaAdapter"]
+__all__ = ["AdapterStats", "OrderAck", "VdaAdapter"]
 
 log = logging.getLogger(__name__)
 
@@ -85,9 +89,29 @@ class AdapterStats:
     duplicates: int = 0
     orders_sent: int = 0
     orders_resent: int = 0
+    orders_acked: int = 0
+    """Order updates a state of their vehicle confirmed (orderId and orderUpdateId)."""
     instant_actions_sent: int = 0
     reconnects: int = 0
     reasons: deque[str] = field(default_factory=lambda: deque(maxlen=50))
+
+
+@dataclass(frozen=True)
+class OrderAck:
+    """An order update confirmed by its vehicle's state (``time.perf_counter()`` seconds)."""
+
+    robot: str
+    order_id: str
+    """The VDA 5050 orderId."""
+    update: int
+    sent: float
+    """When the adapter began sending the update (first send; resends do not move it)."""
+    acked: float
+    """When the adapter had handled the first state showing it."""
+
+    @property
+    def latency_s(self) -> float:
+        return self.acked - self.sent
 
 
 @dataclass
@@ -148,6 +172,8 @@ class VdaAdapter:
         self._watch: asyncio.Task[None] | None = None
         self._began = 0.0
         self._closed = False
+        self.on_order_ack: Callable[[OrderAck], None] | None = None
+        """Called with every order update a vehicle confirms (benchmarks, diagnostics)."""
 
     # -- RobotAdapter --------------------------------------------------------------------------
 
@@ -257,6 +283,8 @@ class VdaAdapter:
         if self._link is not None or self._closed:
             return
         fleet = self.fleet
+        for version in {fleet.protocol_version, *(v.version for v in self._vehicles.values())}:
+            prepare(version)
         self._link = Link(
             self.settings.broker,
             on_message=self._on_message,
@@ -387,6 +415,7 @@ class VdaAdapter:
 
     def _send_order(self, v: _Vehicle, m: Member, update: int, *, resend: bool = False) -> None:
         assert m.route is not None
+        m.first_sent.setdefault(update, time.perf_counter())
         self._publish(v, Topic.ORDER, order_body(m.route, update))
         m.sent = max(m.sent, update)
         m.sent_at = time.monotonic()
@@ -565,6 +594,8 @@ class VdaAdapter:
             )
         v.fatal = fatal
         team = self._teams.get(v.team) if v.team else None
+        member = team.members.get(v.robot) if team is not None else None
+        acked = member.acked if member is not None else 0
         if team is not None:
             team.observe(v.robot, s)
             if fatal:
@@ -575,6 +606,19 @@ class VdaAdapter:
         pending = self._teams.get(v.team) if v.team else None
         if pending is not None:
             self._send_pending(pending)
+        if member is not None and member.acked > acked and team is not None:
+            self._confirmed(v, team, member, acked)
+
+    def _confirmed(self, v: _Vehicle, team: Team, m: Member, before: int) -> None:
+        """Count (and pass on) the updates a state just confirmed."""
+        now = time.perf_counter()
+        for update in range(before + 1, m.acked + 1):
+            sent = m.first_sent.get(update)
+            if sent is None:
+                continue  # tracked after a restart: we did not send it
+            self.stats.orders_acked += 1
+            if self.on_order_ack is not None:
+                self.on_order_ack(OrderAck(v.robot, team.vda_order_id, update, sent, now))
 
     def _clean_up(self, v: _Vehicle, s: StateView) -> None:
         """Cancel an order of ours the vehicle still works on though we gave it up."""

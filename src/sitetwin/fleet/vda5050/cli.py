@@ -19,7 +19,11 @@ from sitetwin.fleet.vda5050.emulator.scenario import EmulatorScenario, load_emul
 from sitetwin.fleet.vda5050.emulator.vehicle import EmulatedVehicle
 from sitetwin.fleet.vda5050.fleetfile import load_fleet_file
 
-__all__ = ["emulator_main", "robot_emulator_cmd"]
+__all__ = ["SWITCH_INTERVAL_S", "emulator_main", "robot_emulator_cmd"]
+
+SWITCH_INTERVAL_S = 0.001
+"""GIL switch interval of the emulator: every vehicle has its MQTT network thread, and with
+the default 5 ms each message handed between a thread and the event loop can wait that long."""
 
 
 def robot_emulator_cmd(
@@ -54,6 +58,7 @@ def robot_emulator_cmd(
     log_level: Annotated[str, typer.Option(help="debug, info, warning or error.")] = "warning",
 ) -> None:
     """Run VDA 5050 vehicles of our robot types against an MQTT broker until stopped."""
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
     logging.basicConfig(
         level=log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s"
     )

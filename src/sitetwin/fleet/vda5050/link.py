@@ -3,6 +3,11 @@
 paho reconnects by itself after the broker goes away; every (re)connect resubscribes and
 calls ``on_connect`` so the owner can resend what was not acknowledged. Callbacks run on the
 asyncio loop, never on paho's thread, so the owner needs no locks. QoS 1 throughout.
+
+Messages reach the loop in batches: paho's thread queues each one and wakes the loop only when
+the queue was empty, so a burst costs one wake-up, not one per message. (Driving paho from the
+loop itself, without the thread, was tried and measured slower on 2 busy cores: the thread does
+the socket work in parallel with the loop's Python.)
 """
 
 from __future__ import annotations
@@ -12,6 +17,7 @@ import contextlib
 import logging
 import socket
 import ssl
+import threading
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -29,6 +35,9 @@ __all__ = ["BrokerError", "Link", "Will"]
 log = logging.getLogger(__name__)
 
 QOS = 1
+MAX_INFLIGHT = 1000
+"""QoS 1 messages sent and not yet acknowledged by the broker. paho's default of 20 holds a
+burst of orders to a large fleet back by a broker round trip per 20 messages."""
 
 
 class _ClosingSSLSocket(ssl.SSLSocket):
@@ -101,6 +110,8 @@ class Link:
         self._up = asyncio.Event()
         self._refusal = asyncio.Event()
         self._started = False
+        self._incoming: list[tuple[str, bytes]] = []
+        self._incoming_lock = threading.Lock()
         c = mqtt.Client(
             CallbackAPIVersion.VERSION2,
             client_id=self.client_id,
@@ -116,6 +127,7 @@ class Link:
                 c.tls_insecure_set(True)
         if will is not None:
             c.will_set(will.topic, will.payload, qos=QOS, retain=will.retain)
+        c.max_inflight_messages_set(MAX_INFLIGHT)
         c.reconnect_delay_set(1, broker.reconnect_max_s)
         c.on_connect = self._paho_connect
         c.on_disconnect = self._paho_disconnect
@@ -219,9 +231,26 @@ class Link:
         self._post(self._disconnected, str(reason))
 
     def _paho_message(self, _client: mqtt.Client, _userdata: object, msg: mqtt.MQTTMessage) -> None:
-        self._post(self._on_message, msg.topic, bytes(msg.payload))
+        with self._incoming_lock:
+            self._incoming.append((msg.topic, bytes(msg.payload)))
+            if len(self._incoming) > 1:
+                return  # the loop has been woken for the batch already
+        self._post(self._deliver)
 
     # -- back on the loop ----------------------------------------------------------------------
+
+    def _deliver(self) -> None:
+        """Hand every queued message to the owner, in the order they came."""
+        while True:
+            with self._incoming_lock:
+                batch, self._incoming = self._incoming, []
+            if not batch:
+                return
+            for topic, payload in batch:
+                try:
+                    self._on_message(topic, payload)
+                except Exception:  # one message must not keep the rest from the owner
+                    log.exception("mqtt %s: error handling a message on %s", self.client_id, topic)
 
     def _refused(self, reason: str) -> None:
         self.last_error = f"refused: {reason}"

@@ -24,7 +24,14 @@ from sitetwin.fleet.vda5050.clock import parse_stamp
 from sitetwin.fleet.vda5050.fastschema import Check, Unsupported, compile_schema
 from sitetwin.fleet.vda5050.topics import Topic
 
-__all__ = ["SCHEMA_VERSIONS", "MessageError", "check_message", "message_errors", "schema_version"]
+__all__ = [
+    "SCHEMA_VERSIONS",
+    "MessageError",
+    "check_message",
+    "message_errors",
+    "prepare",
+    "schema_version",
+]
 
 SCHEMA_VERSIONS: dict[str, str] = {"2.0": "v2_0_0", "2.1": "v2_1_0"}
 """Protocol major.minor → the folder of its vendored schemas."""
@@ -68,6 +75,17 @@ def _fast(folder: str, topic: Topic) -> Check | None:
         return compile_schema(_schema(folder, topic))
     except Unsupported:
         return None
+
+
+def prepare(version: str) -> None:
+    """Load and compile the schemas of ``version`` now, not on the first message (which would
+    wait some 50 ms for them)."""
+    folder = schema_version(version)
+    if folder is None:
+        return
+    for topic in Topic:
+        _validator(folder, topic)
+        _fast(folder, topic)
 
 
 def _where(path: Any) -> str:

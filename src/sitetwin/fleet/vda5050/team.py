@@ -39,6 +39,8 @@ class Member:
     acked: int = -1
     """Highest order update the vehicle's state shows."""
     sent_at: float = 0.0
+    first_sent: dict[int, float] = field(default_factory=dict)
+    """``time.perf_counter()`` when each update first went out (for ``OrderAck``)."""
     ready: bool = False
     started_at: float | None = None
     finished_at: float | None = None

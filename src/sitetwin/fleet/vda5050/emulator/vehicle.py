@@ -5,9 +5,9 @@ with the same orderId must continue from the end of the released base (stitching
 it has already (same orderId and orderUpdateId) is ignored, a lower one is rejected with an
 error; it drives released edges only and stops before the horizon; actions run one after the
 other (WAITING → RUNNING → FINISHED) for their ``duration`` parameter in site seconds, stretched
-by the seeded noise and by ``slow``. State goes out on every change and every
-``state_every_s``; ``connection`` is ONLINE (retained) on connect, OFFLINE on a clean stop, and
-the broker's last will says CONNECTIONBROKEN otherwise.
+by the seeded noise and by ``slow``. State goes out on every change (the changes of one instant
+in one state) and every ``state_every_s``; ``connection`` is ONLINE (retained) on connect,
+OFFLINE on a clean stop, and the broker's last will says CONNECTIONBROKEN otherwise.
 
 Disruptions: ``break_down`` (a FATAL error; running work fails), ``repair``, ``slow`` (a task
 takes longer from now on) and ``go_silent`` (drop the connection without a goodbye, or stay
@@ -31,7 +31,7 @@ from sitetwin.fleet.vda5050.clock import SiteClock
 from sitetwin.fleet.vda5050.emulator.factsheet import INSTANT_ACTIONS, NODE_ACTIONS, factsheet_body
 from sitetwin.fleet.vda5050.link import Link, Will
 from sitetwin.fleet.vda5050.messages import Headers, encode
-from sitetwin.fleet.vda5050.schema import message_errors
+from sitetwin.fleet.vda5050.schema import message_errors, prepare
 from sitetwin.fleet.vda5050.topics import Topic, VehicleId, topic_name
 
 __all__ = ["EmulatedVehicle", "VehicleConfig"]
@@ -106,6 +106,7 @@ class EmulatedVehicle:
         self.silent: Literal["drop", "mute"] | None = None
         self.messages_in = 0
         self.rejected_in = 0
+        self._state_due = False
 
     # -- lifecycle -----------------------------------------------------------------------------
 
@@ -130,6 +131,7 @@ class EmulatedVehicle:
         )
 
     def start(self) -> None:
+        prepare(self.config.version)
         self._link = self._new_link()
         self._link.start()
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
@@ -267,6 +269,20 @@ class EmulatedVehicle:
         return body
 
     def publish_state(self) -> None:
+        """Send the state at the end of this turn of the loop: changes made in one instant
+        (an order accepted and the drive begun) go out as one state, with all of them."""
+        if self._state_due:
+            return
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:  # no loop (a test calling us directly): at once
+            self._send(Topic.STATE, self.state_body())
+            return
+        self._state_due = True
+        loop.call_soon(self._publish_state_now)
+
+    def _publish_state_now(self) -> None:
+        self._state_due = False
         self._send(Topic.STATE, self.state_body())
 
     async def _tick(self) -> None:
