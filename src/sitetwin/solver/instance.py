@@ -6,7 +6,8 @@ Both encodings (pooled and big-M) read this, so they solve exactly the same prob
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from itertools import product
 
 from sitetwin.domain.coverage import team_covers
@@ -15,7 +16,16 @@ from sitetwin.errors import SolverError
 from sitetwin.plan.frozen import frozen_tasks
 from sitetwin.solver.options import SolveOptions
 
-__all__ = ["FrozenTask", "Instance", "Mode", "TaskData", "build_instance", "minimal_teams"]
+__all__ = [
+    "FrozenTask",
+    "Instance",
+    "Mode",
+    "TaskData",
+    "build_instance",
+    "coarsened",
+    "minimal_teams",
+    "time_grid",
+]
 
 MAX_MODES = 256
 
@@ -84,6 +94,11 @@ class Instance:
 
     def to_hours(self, units: int) -> float:
         return units * self.options.time_unit_hours
+
+    @cached_property
+    def up(self) -> frozenset[str]:
+        """Every robot that is up."""
+        return frozenset(r for robots in self.robots_of.values() for r in robots)
 
 
 def units_up(hours: float, unit: float) -> int:
@@ -274,4 +289,60 @@ def build_instance(
         at=at,
         previous=prev,
         assignment=assignment,
+    )
+
+
+def time_grid(inst: Instance) -> int:
+    """The largest step (in units, dividing an hour) that every time of the instance is on."""
+    values = [inst.options.units_per_hour, inst.at, inst.horizon]
+    for t in inst.tasks.values():
+        values += [m.duration for m in t.modes]
+        values += [t.release, t.deadline or 0]
+    for f in inst.frozen.values():
+        values += [f.start, f.end]
+    for p in inst.previous.values():
+        values += [p.start, p.end]
+    return math.gcd(*values)
+
+
+def coarsened(inst: Instance) -> Instance:
+    """The same instance in units of ``time_grid``: far fewer time points to search.
+
+    Exact: with every duration, window, frozen time and old plan time on a grid of step g,
+    some optimal plan has all its times on that grid too. Fix an optimum's modes, robots
+    and the order of every pair of tasks that do not overlap; what is left is a system of
+    difference constraints with constants on the grid, and the objective is separable,
+    convex and piecewise linear with breakpoints on the grid. Rounding every time down to
+    the grid after adding one common offset keeps every difference constraint (and every
+    such order, so no robot or pool is over-used), and averaged over the offset it keeps
+    the objective: some offset gives an optimum on the grid.
+    """
+    g = time_grid(inst)
+    if g == 1:
+        return inst
+
+    def mode(m: Mode) -> Mode:
+        return Mode(m.team, m.duration // g)
+
+    tasks = {
+        tid: replace(
+            t,
+            modes=tuple(mode(m) for m in t.modes),
+            release=t.release // g,
+            deadline=None if t.deadline is None else t.deadline // g,
+        )
+        for tid, t in inst.tasks.items()
+    }
+    return replace(
+        inst,
+        options=inst.options.model_copy(
+            update={"time_unit_hours": 1 / (inst.options.units_per_hour // g)}
+        ),
+        tasks=tasks,
+        frozen={k: replace(f, start=f.start // g, end=f.end // g) for k, f in inst.frozen.items()},
+        previous={
+            k: replace(p, start=p.start // g, end=p.end // g) for k, p in inst.previous.items()
+        },
+        horizon=inst.horizon // g,
+        at=inst.at // g,
     )

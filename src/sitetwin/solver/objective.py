@@ -26,6 +26,7 @@ __all__ = [
     "make_result",
     "new_solver",
     "sorted_plan",
+    "time_deviation",
 ]
 
 STATUS = {
@@ -86,6 +87,19 @@ def deviation(
     ``dt = sum_i |start - start0| + |end - end0|`` from ``times[task] = (start, end)``.
     """
     dx: list[cp_model.LinearExprT] = []
+    for tid, old in inst.previous.items():
+        picks = chosen.get(tid, {})
+        dx += [y for r, y in picks.items() if r not in old.robots]
+        dx += [1 - picks[r] if r in picks else 1 for r in old.robots]
+    return cp_model.LinearExpr.sum(dx), time_deviation(model, inst, times)
+
+
+def time_deviation(
+    model: cp_model.CpModel,
+    inst: Instance,
+    times: Mapping[str, tuple[cp_model.LinearExprT, cp_model.LinearExprT]],
+) -> cp_model.LinearExpr:
+    """``sum_i |start - start0| + |end - end0|`` over the tasks that may still move."""
     dt: list[cp_model.LinearExprT] = []
     for tid, old in inst.previous.items():
         start, end = times[tid]
@@ -94,10 +108,7 @@ def deviation(
             model.add(d >= var - was)
             model.add(d >= was - var)
             dt.append(d)
-        picks = chosen.get(tid, {})
-        dx += [y for r, y in picks.items() if r not in old.robots]
-        dx += [1 - picks[r] if r in picks else 1 for r in old.robots]
-    return cp_model.LinearExpr.sum(dx), cp_model.LinearExpr.sum(dt)
+    return cp_model.LinearExpr.sum(dt)
 
 
 class Clock:

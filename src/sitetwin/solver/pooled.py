@@ -7,14 +7,16 @@ after solving (``solver.assign``).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from itertools import pairwise
 
 from ortools.sat.python import cp_model
 
+from sitetwin.solver.assign import Scheduled, changes_lower_bound
 from sitetwin.solver.bounds import conflict_cliques, end_sum_bounds
 from sitetwin.solver.instance import Instance, Mode
-from sitetwin.solver.objective import deviation
+from sitetwin.solver.objective import deviation, time_deviation
 from sitetwin.solver.symmetry import identical_copies
 
 __all__ = ["PooledModel"]
@@ -31,6 +33,8 @@ class _TaskVars:
     modes: list[tuple[Mode, cp_model.IntervalVar, cp_model.IntVar | int]] = field(
         default_factory=list
     )
+    mode_starts: list[cp_model.IntVar] = field(default_factory=list)
+    """Each mode interval's own start (multi-mode tasks only)."""
 
 
 class PooledModel:
@@ -38,9 +42,12 @@ class PooledModel:
 
     With ``soft=True`` releases, deadlines and conflicts are enforced by assumption literals,
     so an infeasible instance can name a small set of them that cannot hold together.
+    With ``robots=True`` a replan also picks specific robots, so that its penalty counts
+    real robot changes; without, it counts the fewest changes each mode allows (a lower
+    bound that the robot assignment after the solve usually meets).
     """
 
-    def __init__(self, inst: Instance, *, soft: bool = False) -> None:
+    def __init__(self, inst: Instance, *, soft: bool = False, robots: bool = False) -> None:
         self.inst = inst
         self.soft = soft
         self.model = cp_model.CpModel()
@@ -58,7 +65,7 @@ class PooledModel:
         self.robot_choice: dict[tuple[str, str], cp_model.IntVar] = {}
         if inst.assignment:
             self._add_unit_assignment()
-        elif inst.previous:
+        elif inst.previous and robots:
             self._add_robot_choice()
         elif not soft:
             self._break_copy_symmetry()
@@ -97,6 +104,7 @@ class PooledModel:
                     m.add(own == start).only_enforce_if(x)
                     m.add(size == mode.duration).only_enforce_if(x)
                     tv.modes.append((mode, iv, x))
+                    tv.mode_starts.append(own)
                     chosen.append(x)
                 m.add_exactly_one(chosen)
             self.vars[t.id] = tv
@@ -271,6 +279,23 @@ class PooledModel:
             for a, b in pairwise(chain):
                 self.model.add(self.vars[a].start <= self.vars[b].start)
 
+    def hint(self, scheduled: Iterable[Scheduled]) -> None:
+        """A whole schedule as the solver's hint: starts, ends, modes, makespan."""
+        m, latest = self.model, 0
+        for x in scheduled:
+            tv = self.vars[x.id]
+            latest = max(latest, x.end)
+            for var, value in ((tv.start, x.start), (tv.end, x.end), (tv.size, x.mode.duration)):
+                if isinstance(var, cp_model.IntVar):
+                    m.add_hint(var, value)
+            for own in tv.mode_starts:
+                m.add_hint(own, x.start)
+            for mode, _, lit in tv.modes:
+                if isinstance(lit, cp_model.IntVar):
+                    m.add_hint(lit, mode == x.mode)
+        frozen = [f.end for f in self.inst.frozen.values()]
+        m.add_hint(self.makespan, max([latest, *frozen]))
+
     # -- objective -------------------------------------------------------------------------
 
     def team_size(self) -> LinearExpr:
@@ -285,9 +310,20 @@ class PooledModel:
         return cp_model.LinearExpr.sum([tv.end for tv in self.vars.values()])
 
     def deviation(self) -> tuple[LinearExpr, LinearExpr]:
-        """Paper's replanning penalty: (robot assignment changes, sum |d start| + |d end|)."""
+        """Paper's replanning penalty: (robot assignment changes, sum |d start| + |d end|).
+
+        Without specific robots the first term is each chosen mode's fewest changes.
+        """
+        times = {tid: (self.vars[tid].start, self.vars[tid].end) for tid in self.inst.previous}
+        if not self.robot_choice and not self.inst.assignment:
+            fewest = [
+                x * n
+                for tid in self.inst.previous
+                for mode, _, x in self.vars[tid].modes
+                if (n := changes_lower_bound(self.inst, tid, mode))
+            ]
+            return LinearExpr.sum(fewest), time_deviation(self.model, self.inst, times)
         chosen: dict[str, dict[str, cp_model.IntVar]] = {}
         for (tid, r), y in self.robot_choice.items():
             chosen.setdefault(tid, {})[r] = y
-        times = {tid: (self.vars[tid].start, self.vars[tid].end) for tid in self.inst.previous}
         return deviation(self.model, self.inst, times, chosen)

@@ -6,9 +6,15 @@ from ortools.sat.python import cp_model
 
 from sitetwin.domain.models import Assignment, Plan, Project
 from sitetwin.errors import InputError
-from sitetwin.solver.assign import Scheduled, assign_robots
-from sitetwin.solver.instance import Instance, build_instance
+from sitetwin.solver.assign import (
+    Scheduled,
+    assign_robots,
+    changes_lower_bound,
+    robot_changes,
+)
+from sitetwin.solver.instance import Instance, build_instance, coarsened
 from sitetwin.solver.objective import (
+    PROOF_SEARCH_MAX_TASKS,
     STATUS,
     Clock,
     IntegerObjective,
@@ -19,8 +25,15 @@ from sitetwin.solver.objective import (
 from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.pooled import PooledModel
 from sitetwin.solver.result import ModelSize, Result, Status
+from sitetwin.solver.warmstart import warm_start
 
 __all__ = ["evaluate", "prepare", "replan", "solve", "unstaffable"]
+
+FIRST_PHASE_SHARE = 0.4
+"""Of the time limit, what the makespan phase may use on instances above 40 tasks."""
+EXACT_REPLAN_MAX_TASKS = 40
+"""Up to this size a replan whose robots miss the relaxation's bound is solved again with
+specific robots (exact); above, the relaxation's plan is kept (a replan must be quick)."""
 
 
 def solve(
@@ -38,7 +51,8 @@ def solve(
     prepared = prepare(project, options or SolveOptions(), previous, at_hours)
     if isinstance(prepared, Result):
         return prepared
-    return _Solve(*prepared).run()
+    inst, clock = prepared
+    return _Solve(coarsened(inst), clock).run()
 
 
 def prepare(
@@ -104,7 +118,7 @@ class _Solve:
         first = PooledModel(self.inst)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
-        s1 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
+        s1 = new_solver(self.opt, self._first_phase_limit(), tasks=len(self.inst.tasks))
         st1 = s1.solve(first.model)
         if st1 == cp_model.INFEASIBLE:
             return self._infeasible(first)
@@ -118,11 +132,7 @@ class _Solve:
         if self._makespan_only():
             return self._finish(first, s1, STATUS[st1], bound=bound)
 
-        second = PooledModel(self.inst)
-        if self.opt.lexicographic:
-            second.model.add(second.makespan <= best_makespan)
-        second.model.add(second.makespan >= makespan_bound)
-        second.model.minimize(self._objective(second))
+        second = self._full_model(best_makespan, makespan_bound)
         self._hint_from(second, first, s1)
         s2 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
         st2 = s2.solve(second.model)
@@ -131,7 +141,65 @@ class _Solve:
             msg = "second phase found no plan in time"
             return self._finish(first, s1, Status.FEASIBLE, msg, bound=bound)
         proven = st2 == cp_model.OPTIMAL and (st1 == cp_model.OPTIMAL or not self.opt.lexicographic)
-        return self._finish(second, s2, Status.OPTIMAL if proven else Status.FEASIBLE)
+        status = Status.OPTIMAL if proven else Status.FEASIBLE
+        if not self.inst.previous or self.inst.assignment:
+            return self._finish(second, s2, status)
+        return self._replanned(second, s2, status, (best_makespan, makespan_bound))
+
+    def _first_phase_limit(self) -> float:
+        """All the time on small instances (phase 1 proves in a blink); a share on large ones,
+        where the makespan is rarely proven and the full objective needs time too."""
+        if len(self.inst.tasks) <= PROOF_SEARCH_MAX_TASKS or self._makespan_only():
+            return self.clock.left()
+        return self.clock.left() * FIRST_PHASE_SHARE
+
+    def _full_model(
+        self, best_makespan: int, makespan_bound: int, *, robots: bool = False, at_least: int = 0
+    ) -> PooledModel:
+        """The full objective, with what phase 1 (and a relaxation) proved about it."""
+        pm = PooledModel(self.inst, robots=robots)
+        if self.opt.lexicographic:
+            pm.model.add(pm.makespan <= best_makespan)
+        pm.model.add(pm.makespan >= makespan_bound)
+        objective = self._objective(pm)
+        if at_least:
+            pm.model.add(objective >= at_least)
+        pm.model.minimize(objective)
+        return pm
+
+    def _replanned(
+        self,
+        relaxed: PooledModel,
+        s: cp_model.CpSolver,
+        status: Status,
+        makespan: tuple[int, int],
+    ) -> Result:
+        """A replan solved without specific robots: exact if the robots meet its bound.
+
+        The relaxation counts each mode's fewest robot changes. When the assignment after
+        the solve keeps that many, the plan's true objective equals the relaxation's, so
+        the relaxation's optimum is the replan's. Otherwise a small replan is solved again
+        with specific robots (hinted with this plan); a large one keeps this plan, with the
+        relaxation's bound, which is valid for the replan.
+        """
+        scheduled = self._scheduled(relaxed, s)
+        teams = assign_robots(self.inst, scheduled)
+        fewest = sum(changes_lower_bound(self.inst, x.id, x.mode) for x in scheduled)
+        exact = robot_changes(self.inst, teams) == fewest
+        plan = self._plan(scheduled, teams)
+        objective = evaluate(self.inst, plan)
+        bound = self.objective.hours(s.best_objective_bound)
+        if exact:
+            return make_result(relaxed.model, self.clock, status, plan, (objective, bound))
+        if len(self.inst.tasks) <= EXACT_REPLAN_MAX_TASKS:
+            full = self._full_model(*makespan, robots=True, at_least=int(s.best_objective_bound))
+            self._hint_plan(full, scheduled, teams)
+            s3 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
+            st3 = s3.solve(full.model)
+            if st3 in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                proven = status is Status.OPTIMAL and st3 == cp_model.OPTIMAL
+                return self._finish(full, s3, Status.OPTIMAL if proven else Status.FEASIBLE)
+        return make_result(relaxed.model, self.clock, Status.FEASIBLE, plan, (objective, bound))
 
     def _makespan_only(self) -> bool:
         """Nothing but the makespan counts (e.g. RCPSP benchmarks): one phase is enough."""
@@ -150,11 +218,9 @@ class _Solve:
         )
 
     def _hint_previous(self, pm: PooledModel) -> None:
-        """The old plan as a starting point for a replan."""
-        for tid, old in self.inst.previous.items():
-            tv = pm.vars[tid]
-            if isinstance(tv.start, cp_model.IntVar):
-                pm.model.add_hint(tv.start, max(old.start, self.inst.tasks[tid].release))
+        """The old plan, list-scheduled again in its order, as a starting point for a replan."""
+        if self.inst.previous:
+            pm.hint(warm_start(self.inst))
 
     def _hint_from(self, pm: PooledModel, src: PooledModel, s: cp_model.CpSolver) -> None:
         for tid, tv in pm.vars.items():
@@ -179,26 +245,13 @@ class _Solve:
         With ``bound`` the model solved another objective (phase 1): the plan's objective is
         then evaluated on the plan and ``bound`` reported instead of the solver's.
         """
-        scheduled: list[Scheduled] = []
-        for tid in self.inst.tasks:
-            tv = pm.vars[tid]
-            mode = next(m for m, _, x in tv.modes if isinstance(x, int) or s.boolean_value(x))
-            scheduled.append(Scheduled(tid, int(s.value(tv.start)), int(s.value(tv.end)), mode))
+        scheduled = self._scheduled(pm, s)
         if pm.robot_choice:
             chosen = [key for key, y in pm.robot_choice.items() if s.boolean_value(y)]
             teams = {x.id: tuple(r for t, r in chosen if t == x.id) for x in scheduled}
         else:
             teams = assign_robots(self.inst, scheduled)
-        h = self.inst.to_hours
-        plan = sorted_plan(
-            self.inst,
-            [
-                Assignment(
-                    id=x.id, start_hours=h(x.start), end_hours=h(x.end), robots=list(teams[x.id])
-                )
-                for x in scheduled
-            ],
-        )
+        plan = self._plan(scheduled, teams)
         if bound is not None:
             values = (evaluate(self.inst, plan), bound)
         else:
@@ -207,6 +260,39 @@ class _Solve:
                 self.objective.hours(s.best_objective_bound),
             )
         return make_result(pm.model, self.clock, status, plan, values, msg)
+
+    def _scheduled(self, pm: PooledModel, s: cp_model.CpSolver) -> list[Scheduled]:
+        """Each free task's start, end and mode in the solver's solution."""
+        scheduled: list[Scheduled] = []
+        for tid in self.inst.tasks:
+            tv = pm.vars[tid]
+            mode = next(m for m, _, x in tv.modes if isinstance(x, int) or s.boolean_value(x))
+            scheduled.append(Scheduled(tid, int(s.value(tv.start)), int(s.value(tv.end)), mode))
+        return scheduled
+
+    def _plan(self, scheduled: list[Scheduled], teams: dict[str, tuple[str, ...]]) -> Plan:
+        h = self.inst.to_hours
+        rows = [
+            Assignment(
+                id=x.id, start_hours=h(x.start), end_hours=h(x.end), robots=list(teams[x.id])
+            )
+            for x in scheduled
+        ]
+        return sorted_plan(self.inst, rows)
+
+    def _hint_plan(
+        self, pm: PooledModel, scheduled: list[Scheduled], teams: dict[str, tuple[str, ...]]
+    ) -> None:
+        """A whole plan as the hint: starts, modes and robots."""
+        for x in scheduled:
+            tv = pm.vars[x.id]
+            if isinstance(tv.start, cp_model.IntVar):
+                pm.model.add_hint(tv.start, x.start)
+            for mode, _, lit in tv.modes:
+                if isinstance(lit, cp_model.IntVar):
+                    pm.model.add_hint(lit, mode == x.mode)
+        for (tid, r), y in pm.robot_choice.items():
+            pm.model.add_hint(y, r in teams[tid])
 
     def _infeasible(self, pm: PooledModel) -> Result:
         """Name a small set of windows / conflicts that cannot hold together."""
