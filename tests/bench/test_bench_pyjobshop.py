@@ -10,7 +10,7 @@ from itertools import combinations
 from pathlib import Path
 
 import pytest
-from mini_benchmarks import PSPLIB_OPTIMUM, write_mini_benchmarks
+from mini_benchmarks import FJSP_OPTIMUM, PSPLIB_OPTIMUM, write_mini_benchmarks
 from svg_marks import instance_marks
 from typer.testing import CliRunner
 
@@ -106,19 +106,30 @@ def root(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return write_mini_benchmarks(tmp_path_factory.mktemp("benchmarks"))
 
 
-def test_psplib_compare_uses_pyjobshops_own_reader(root: Path, tmp_path: Path) -> None:
-    out = tmp_path / "psplib"
-    _invoke("psplib", "--data", root, "--compare", "pyjobshop", "--time-limit", "10", "--out", out)
+@pytest.mark.parametrize(
+    ("command", "family", "instance", "known"),
+    [
+        (["psplib"], "j30", "j30tiny_1", PSPLIB_OPTIMUM),
+        (["fjsp", "--instances", "mk01"], "brandimarte", "mk01", FJSP_OPTIMUM),
+    ],
+)
+def test_external_compare_uses_pyjobshops_own_reader(
+    root: Path, tmp_path: Path, command: list[str], family: str, instance: str, known: int
+) -> None:
+    out = tmp_path / "out"
+    args: list[str | Path] = ["--data", root, "--compare", "pyjobshop", "--time-limit", "10"]
+    args += ["--out", out]
+    _invoke(*command, *args)
     data = json.loads((out / "report.json").read_text())
     (row,) = data["records"]
     assert row["compared_on"] == "objective", "both minimise makespan here"
     assert row["other_solver"] == "pyjobshop"
-    assert row["other_makespan"] == row["makespan"] == PSPLIB_OPTIMUM
+    assert row["other_makespan"] == row["makespan"] == known
     assert row["other_violations"] == []
     assert row["objectives_agree"] is True
-    assert [k["family"] for k in data["known"]] == ["j30", "j30 (pyjobshop)"]
+    assert [k["family"] for k in data["known"]] == [family, f"{family} (pyjobshop)"]
     assert data["known"][1]["at_known"] == 1
-    assert instance_marks(out / "gaps.svg") == ["j30tiny_1: 0.00%"]
+    assert instance_marks(out / "gaps.svg") == [f"{instance}: 0.00%"]
     assert len(instance_marks(out / "compare.svg")) == 1
 
 

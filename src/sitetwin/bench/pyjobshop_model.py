@@ -9,7 +9,7 @@ Started work of a replan is a fixed task. PyJobShop minimises makespan: the obje
 bound reported are makespans in hours, not the paper's weighted objective. Its solution is
 turned into a sitetwin ``Plan`` (robots by the same sweep as ours) so ``plan.check`` sees it.
 
-``pyjobshop_rcpsp`` reads a PSPLIB file with PyJobShop's own reader and model instead.
+``pyjobshop_file`` reads a PSPLIB or FJSPLIB file with PyJobShop's own reader and model.
 PyJobShop is imported on first use, so the CLI does not pay for it.
 """
 
@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from sitetwin.domain.models import Assignment, Plan, Project
@@ -28,7 +29,7 @@ from sitetwin.solver.instance import Instance, Mode, build_instance
 from sitetwin.solver.objective import sorted_plan
 from sitetwin.solver.solve import prepare
 
-__all__ = ["conflict_cliques", "pyjobshop_rcpsp", "pyjobshop_solve"]
+__all__ = ["FORMATS", "conflict_cliques", "pyjobshop_file", "pyjobshop_solve"]
 
 _STATUS = {"Optimal": Status.OPTIMAL, "Feasible": Status.FEASIBLE, "Infeasible": Status.INFEASIBLE}
 
@@ -183,22 +184,52 @@ def pyjobshop_solve(
     return _result(inst, found, size, started, rows if found.best.tasks else None)
 
 
-def pyjobshop_rcpsp(source: str, project: Project, options: SolveOptions) -> Result:
-    """A PSPLIB file read and modelled by PyJobShop itself (``read(..., "psplib")``).
+FORMATS = {".sm": "psplib", ".fjs": "fjsplib"}
+"""PyJobShop's reader for each instance file type we load."""
 
-    Activity ``k`` (from 0) is job ``k + 1`` of the file, task ``J{k+1}`` of ``load_sm``'s
-    project; the dummy source and sink are left out of the plan.
+
+def _task_ids(fmt: str, n: int, project: Project) -> list[str | None]:
+    """Our task id of each PyJobShop task (None: a dummy our loader drops)."""
+    if fmt == "psplib":
+        return [f"J{k + 1}" if f"J{k + 1}" in project.tasks else None for k in range(n)]
+    ids: list[str | None] = list(project.tasks)  # J1.1, J1.2, ..., J2.1: the file's order
+    if len(ids) != n:
+        raise SolverError(f"PyJobShop read {n} operations, our loader {len(ids)}")
+    return ids
+
+
+def _mode(inst: Instance, tid: str, resources: Sequence[int], fmt: str) -> Mode:
+    """Our mode of the team PyJobShop chose (psplib: the one mode; fjsplib: its machine)."""
+    modes = inst.tasks[tid].modes
+    if fmt == "psplib":
+        (only,) = modes
+        return only
+    team = {f"M{r + 1}" for r in resources}
+    for mode in modes:
+        if {t for t, _ in mode.team} == team:
+            return mode
+    raise SolverError(f"PyJobShop put {tid} on {sorted(team)}, which cannot do it")
+
+
+def pyjobshop_file(source: str, project: Project, options: SolveOptions) -> Result:
+    """An instance file read and modelled by PyJobShop itself (``pyjobshop.read``).
+
+    PSPLIB: activity ``k`` (from 0) is job ``k + 1``, task ``J{k+1}`` of ``load_sm``'s project
+    (the dummy source and sink are left out of the plan). FJSPLIB: the operations in file
+    order are ``load_fjs``'s tasks, machine ``k`` (from 0) is robot type ``M{k+1}``.
     """
     import pyjobshop
 
     started = time.monotonic()
+    fmt = FORMATS.get(Path(source).suffix)
+    if fmt is None:
+        raise SolverError(f"PyJobShop comparison: no reader for {Path(source).name}")
     inst = build_instance(project, options)
-    data = pyjobshop.read(source, instance_format="psplib")
+    data = pyjobshop.read(source, instance_format=fmt)
     found, size = _solve_data(data, options, options.time_limit_s - (time.monotonic() - started))
     rows = []
-    for k, st in enumerate(found.best.tasks):
-        tid = f"J{k + 1}"
-        if tid in inst.tasks:
-            (mode,) = inst.tasks[tid].modes
-            rows.append(Scheduled(tid, st.start, st.end, mode))
+    ids = _task_ids(fmt, data.num_tasks, project)
+    for tid, st in zip(ids, found.best.tasks, strict=False):
+        if tid is not None:
+            rows.append(Scheduled(tid, st.start, st.end, _mode(inst, tid, st.resources, fmt)))
     return _result(inst, found, size, started, rows if found.best.tasks else None)

@@ -72,9 +72,9 @@ def pyjobshop(
     return pyjobshop_solve(project, options, previous=previous, at_hours=at_hours)
 
 
-def pyjobshop_rcpsp(source: str, project: Project, options: SolveOptions) -> Result:
-    """PyJobShop's own PSPLIB reader and RCPSP model."""
-    from sitetwin.bench.pyjobshop_model import pyjobshop_rcpsp as solve_file
+def pyjobshop_file(source: str, project: Project, options: SolveOptions) -> Result:
+    """PyJobShop's own reader and model of a PSPLIB or FJSPLIB file."""
+    from sitetwin.bench.pyjobshop_model import pyjobshop_file as solve_file
 
     return solve_file(source, project, options)
 

@@ -39,7 +39,7 @@ from sitetwin.bench.options import (
     require,
 )
 from sitetwin.bench.report import ReportInfo, write_reports
-from sitetwin.bench.solvers import pooled, pyjobshop, pyjobshop_rcpsp
+from sitetwin.bench.solvers import pooled, pyjobshop, pyjobshop_file
 from sitetwin.errors import InputError
 
 __all__ = ["fjsp_cmd", "mspsp_cmd", "psplib_cmd"]
@@ -65,7 +65,8 @@ MAIN = Solver("pooled", pooled, measures="makespan")
 """The external sets minimise makespan alone: our objective is the makespan."""
 
 
-PYJOBSHOP_RCPSP = Solver("pyjobshop", pyjobshop, measures="makespan", from_source=pyjobshop_rcpsp)
+PYJOBSHOP_FILE = Solver("pyjobshop", pyjobshop, measures="makespan", from_source=pyjobshop_file)
+"""PyJobShop reading each instance file with its own reader (an independent loader too)."""
 
 
 class Compare(StrEnum):
@@ -74,7 +75,7 @@ class Compare(StrEnum):
 
 CompareOpt = Annotated[
     Compare | None,
-    typer.Option(help="Also solve every instance with PyJobShop's own RCPSP model."),
+    typer.Option(help="Also solve every instance with PyJobShop (its own reader and model)."),
 ]
 
 
@@ -235,7 +236,7 @@ def psplib_cmd(
         as_json=as_json,
         executor=executor,
         ray_address=ray_address,
-        other=PYJOBSHOP_RCPSP if compare else None,
+        other=PYJOBSHOP_FILE if compare else None,
     )
 
 
@@ -299,11 +300,14 @@ def fjsp_cmd(
     jobs: JobsOpt = 1,
     workers: WorkersOpt = 2,
     time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 60.0,
+    compare: CompareOpt = None,
     executor: ExecutorOpt = Executor.process,
     ray_address: RayAddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Brandimarte FJSP mk01-mk10: gap to the best known makespan of each."""
+    if compare is not None:
+        require("pyjobshop", "pyjobshop", "--compare")
     root = _root(data)
     names = None
     if instances:
@@ -320,6 +324,7 @@ def fjsp_cmd(
             jobs=jobs,
             workers=workers,
             time_limit=time_limit,
+            compare=compare.value if compare else None,
             out=out_dir,
         ),
         cases=cases,
@@ -331,4 +336,5 @@ def fjsp_cmd(
         as_json=as_json,
         executor=executor,
         ray_address=ray_address,
+        other=PYJOBSHOP_FILE if compare else None,
     )
