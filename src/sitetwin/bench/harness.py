@@ -1,4 +1,4 @@
-"""Run cases through one or two solvers in worker processes and check every plan.
+"""Run cases through one or two solvers (in worker processes or on Ray) and check every plan.
 
 The harness knows nothing about where cases come from: a source gives ``Case`` objects,
 ``RunConfig`` names the solve functions and the check. An instance fails when its problem

@@ -86,7 +86,7 @@ def _model(inst: Instance) -> _Built:
     robot_type = {r.id: r.type for r in inst.project.robots}
     for f in inst.frozen.values():
         tasks[f.id] = m.add_task(earliest_start=f.start, latest_start=f.start, name=f.id)
-        up = [robot_type[r] for r in f.robots if r in inst.robots_of.get(robot_type[r], [])]
+        up = [rt for r in f.robots if (rt := robot_type.get(r)) and r in inst.robots_of.get(rt, [])]
         team = {t: up.count(t) for t in sorted(set(up))}
         _add_mode(m, tasks[f.id], res, machines.get(f.id, []), team, f.end - f.start)
         modes.append(None)
