@@ -8,6 +8,7 @@ Patterns are written with placeholders (``§D`` a duration, ``§TP`` a point of 
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -26,6 +27,7 @@ __all__ = [
     "D",
     "E",
     "Kind",
+    "LazyPattern",
     "R",
     "S",
     "Spec",
@@ -85,7 +87,7 @@ class Spec:
     """One cue pattern and what a match of it says."""
 
     kind: Kind
-    pattern: re.Pattern[str]
+    pattern: LazyPattern
     sign: float = 1.0
     pred_first: bool = False
     weak: bool = False
@@ -124,11 +126,46 @@ RUN = (
 )
 
 
-def pattern(source: str) -> re.Pattern[str]:
-    """Compile a cue pattern, expanding its placeholders."""
-    for key, value in PLACEHOLDERS.items():
-        source = source.replace(key, value)
-    return re.compile(source)
+_NEEDS = re.compile(r"\(\?P<v>§(TD|TP|D|F)\)")
+
+
+class LazyPattern:
+    """A cue regex compiled on first use.
+
+    The number grammar makes each cue pattern thousands of characters long; compiling all
+    of them costs about a second, which a one-shot ``sitetwin nl parse`` should not pay at
+    import, nor for the patterns a text never reaches (see ``needs``).
+    """
+
+    __slots__ = ("_compiled", "needs", "pattern")
+
+    def __init__(self, source: str) -> None:
+        m = _NEEDS.search(source)
+        self.needs: str | None = m.group(1) if m else None
+        """The quantity (``D``, ``TP``, ``TD``, ``F``) the value needs: a text without one
+        cannot match."""
+        for key, value in PLACEHOLDERS.items():
+            source = source.replace(key, value)
+        self.pattern = source
+        self._compiled: re.Pattern[str] | None = None
+
+    @property
+    def compiled(self) -> re.Pattern[str]:
+        if self._compiled is None:
+            self._compiled = re.compile(self.pattern)
+        return self._compiled
+
+    @property
+    def has_value(self) -> bool:
+        return "(?P<v>" in self.pattern
+
+    def finditer(self, text: str, pos: int, endpos: int) -> Iterator[re.Match[str]]:
+        return self.compiled.finditer(text, pos, endpos)
+
+
+def pattern(source: str) -> LazyPattern:
+    """A cue pattern with its placeholders expanded, compiled when first used."""
+    return LazyPattern(source)
 
 
 D, S, E, DL, DEP, CON, R = (

@@ -20,6 +20,7 @@ from sitetwin.nl.numbers import (
     DURATION,
     FACTOR,
     TIMEPOINT,
+    compiled,
     parse_duration,
     parse_factor,
     parse_timepoint,
@@ -43,7 +44,7 @@ _LESS_AFTER = re.compile(r"\s+(?:less|shorter|quicker|faster|fewer)\b")
 
 def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None, int]:
     """The cue's value and kind (a duration may turn out to be an increase), and its end."""
-    raw = m.group("v") if "v" in spec.pattern.groupindex else None
+    raw = m.group("v") if spec.pattern.has_value else None
     end = m.end()
     if raw is None:
         return spec.kind, None, end
@@ -71,11 +72,26 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
     return kind, value, end
 
 
+def _quantities(text: str, start: int, stop: int) -> frozenset[str]:
+    """Which quantities the text holds: a pattern whose value needs another cannot match."""
+    found = {
+        name
+        for name, source in (("D", DURATION), ("TP", TIMEPOINT), ("F", FACTOR))
+        if compiled(source).search(text, start, stop)
+    }
+    if found & {"D", "TP"}:
+        found.add("TD")
+    return frozenset(found)
+
+
 def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
     """Non-overlapping cues in ``text[start:end]``, longest first where they compete."""
     stop = len(text) if end is None else end
+    present = _quantities(text, start, stop)
     found: list[tuple[int, int, Spec, Cue]] = []
     for spec in _SPECS:
+        if spec.pattern.needs is not None and spec.pattern.needs not in present:
+            continue
         for m in spec.pattern.finditer(text, start, stop):
             if m.end() == m.start():
                 continue
@@ -84,7 +100,7 @@ def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
                 if before and before[-1] in _NOT_BACK:
                     continue
             kind, value, cue_end = _value(spec, m, text)
-            if "v" in spec.pattern.groupindex and value is None and kind is not Kind.CLOCK:
+            if spec.pattern.has_value and value is None and kind is not Kind.CLOCK:
                 continue
             cue = Cue(
                 kind,

@@ -24,6 +24,7 @@ from sitetwin.nl.numbers import (
     FACTOR,
     NUMBER,
     TIMEPOINT,
+    compiled,
     parse_duration,
     parse_factor,
     parse_number,
@@ -64,7 +65,6 @@ _RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\
 _TO_DEPOT = re.compile(r"\bback\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)")
 _BACK_UP = re.compile(r"\bback\s+(?:up|online|in|on|from|to\s+work|again)\b|\bfixed|\brepaired")
 _INSTEAD = re.compile(r"\b(?:instead\s+of|rather\s+than|not|vs\.?|versus|from)\s*$")
-_TIMEPOINT, _FACTOR, _DURATION = (re.compile(p) for p in (TIMEPOINT, FACTOR, DURATION))
 _PLUS = re.compile(r"(?:^|[\s(])([+-])\s*$")
 
 
@@ -143,11 +143,11 @@ def fallback_cues(
         if cues or not tasks:
             return cues
     ids = {t for m in tasks for t in (m.targets or m.candidates[:1])}
-    times = list(_TIMEPOINT.finditer(text, start, end))
-    factors = list(_FACTOR.finditer(text, start, end))
+    times = list(compiled(TIMEPOINT).finditer(text, start, end))
+    factors = list(compiled(FACTOR).finditer(text, start, end))
     durations = [
         m
-        for m in _DURATION.finditer(text, start, end)
+        for m in compiled(DURATION).finditer(text, start, end)
         if not any(t.start() <= m.start() < t.end() for t in times)
     ]
     if len(ids) >= 2 and not (times or factors or durations):

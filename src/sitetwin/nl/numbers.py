@@ -20,6 +20,7 @@ __all__ = [
     "TIME_OR_DURATION",
     "Count",
     "Duration",
+    "compiled",
     "parse_count",
     "parse_duration",
     "parse_factor",
@@ -147,8 +148,12 @@ _TIMEPOINT_NAMED = (
 TIMEPOINT = rf"(?:\b{_plain(_TIMEPOINT_NAMED)})"
 """A point of plan time in hours from the start: ``hour 6``, ``2 hours into the shift``."""
 
-TIME_OR_DURATION = rf"(?:{TIMEPOINT}|{DURATION})"
-"""After "until" or "within" a bare duration also names a point of plan time."""
+TIME_OR_DURATION = (
+    rf"(?:\b(?:hour\s+{NUMBER}|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
+    rf"|(?:the\s+first\s+)?{DURATION}(?:\s+(?:from|after|into)\s+(?:the\s+)?{_START})?)(?![\w]))"
+)
+"""After "until" or "within" a bare duration also names a point of plan time: ``TIMEPOINT``
+or ``DURATION``, written with the duration grammar once (it is long to compile)."""
 
 CLOCK = (
     r"(?:\b\d{1,2}(?::\d\d)?\s*(?:am|pm|a\.m\.|p\.m\.)|\b\d{1,2}:\d\d\b|\bnoon\b|\bmidday\b"
@@ -167,6 +172,12 @@ _COUNT_NAMED = (
 )
 COUNT = rf"(?:\b{_plain(_COUNT_NAMED)})"
 """How many robots: ``one of the``, ``two more``, ``a couple of``, ``both``, ``another``."""
+
+
+@lru_cache(maxsize=64)
+def compiled(source: str) -> re.Pattern[str]:
+    """One of the grammars above, compiled once and only when first used."""
+    return re.compile(source)
 
 
 @lru_cache(maxsize=64)

@@ -35,7 +35,7 @@ from sitetwin.nl.fallback import fallback_cues
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
-from sitetwin.nl.numbers import DURATION, NUMBER, parse_duration, parse_number
+from sitetwin.nl.numbers import DURATION, NUMBER, compiled, parse_duration, parse_number
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
@@ -109,7 +109,6 @@ _ELLIPSIS = re.compile(
 )
 
 
-_AMOUNT = re.compile(DURATION)
 _PART_OF = re.compile(rf"\b(?P<n>{NUMBER})\s+of\s+(?:the|our|these|those|its|their)\s+$")
 _PIECE = re.compile(r",\s*|\s+-+\s+|[()]|:\s")
 
@@ -354,7 +353,7 @@ class _Reader:
 
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given."""
-        m = _AMOUNT.search(self.text, clause.start, clause.end)
+        m = compiled(DURATION).search(self.text, clause.start, clause.end)
         drafts = [d for d in self.out if isinstance(d, Draft)]
         d = parse_duration(m.group()) if m else None
         if d is None or not drafts:

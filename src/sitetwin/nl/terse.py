@@ -13,11 +13,11 @@ from collections.abc import Sequence
 
 from sitetwin.nl.cue_base import Cue, Kind
 from sitetwin.nl.mentions import TaskMention
-from sitetwin.nl.numbers import DURATION, FACTOR, parse_duration, parse_factor
+from sitetwin.nl.numbers import DURATION, FACTOR, compiled, parse_duration, parse_factor
 
 __all__ = ["terse_cues"]
 
-_AMOUNT = re.compile(rf"(?P<d>{DURATION})|(?P<f>{FACTOR}|double\s+the\s+time)")
+_AMOUNT = rf"(?P<d>{DURATION})|(?P<f>{FACTOR}|double\s+the\s+time)"
 _GAP = re.compile(
     r"\s*(?:[:=~]|-+>?|\u2192|\s-\s)?\s*(?:(?:now|approx\.?|about|around|roughly|is|will\s+be"
     r"|should\s+be)\s+)?$"
@@ -33,7 +33,7 @@ def terse_cues(
 ) -> list[Cue]:
     """Verb-less duration cues in ``text[start:end]`` that no other cue already covers."""
     out: list[Cue] = []
-    for m in _AMOUNT.finditer(text, start, end):
+    for m in compiled(_AMOUNT).finditer(text, start, end):
         if any(c.start < m.end() and m.start() < c.end for c in cues):
             continue
         before = [
