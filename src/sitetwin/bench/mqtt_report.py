@@ -101,6 +101,9 @@ def markdown(result: MqttBenchResult, command: str, machine: Mapping[str, Any]) 
         f"| order → state ack p95, {len(result.robots)} vehicles (ms) | {lat['p95']} | "
         f"≤ {c.target_p95_ms:g} | {verdict} |",
         f"| order → state ack p50 / max (ms) | {lat['p50']} / {lat['max']} | | |",
+        f"| of which until the vehicle sent its state, p50 / p95 (ms) | "
+        f"{o['until_vehicle_sent_state_ms']['p50']} / {o['until_vehicle_sent_state_ms']['p95']} "
+        "| | |",
         f"| messages through the adapter per second of the rounds | {o['messages_per_s']} | | |",
         "| messages per CPU second of the adapter's process (its capacity) | "
         f"{o['messages_per_adapter_cpu_s']} | | |",

@@ -8,7 +8,8 @@ vehicle at once; the adapter sends update 0 (drive to the staging node), then up
 work) when the vehicle stands there; the round ends when every task's finished report is in.
 
 Measured per round: every order update's latency from the adapter beginning to send it to the
-adapter having handled the first state that shows it (``VdaAdapter.on_order_ack``), the
+adapter having handled the first state that shows it (``VdaAdapter.on_order_ack``) — and the
+part of it until the vehicle stamped that state (one clock: same machine; to the ms) — the
 messages the adapter received and sent per second of the round, and the CPU seconds of the
 adapter's loop thread, this process, the emulator and the broker.
 """
@@ -137,12 +138,17 @@ class _Bench:
     robots: list[str]
     pids: dict[str, int | None]
     acks: list[tuple[int, OrderAck]] = field(default_factory=list)
+    to_vehicle_ms: list[float] = field(default_factory=list)
+    """Per ack: order sent → the vehicle's timestamp on the state confirming it."""
     current: _Round | None = None
     round_no: int = 0
     reports: int = 0
 
     def on_ack(self, ack: OrderAck) -> None:
         self.acks.append((self.round_no, ack))
+        # on this machine's one clock: how long until the vehicle stamped its state
+        sent_unix = time.time() - (time.perf_counter() - ack.sent)
+        self.to_vehicle_ms.append((ack.stamped - sent_unix) * 1000)
 
     def on_report(self, report: RobotReport) -> None:
         self.reports += 1
@@ -242,6 +248,7 @@ async def _round(bench: _Bench, round_no: int) -> dict[str, Any]:
         "messages_per_s": round(moved / wall, 1) if wall > 0 else None,
         "all_new_orders_acked_ms": round(burst, 3) if burst is not None else None,
         "latency_ms": latency_summary(ms),
+        "until_vehicle_sent_state_ms": latency_summary(bench.to_vehicle_ms[first:]),
         "latency_ms_by_update": {
             str(u): latency_summary([a.latency_s * 1000 for a in acks if a.update == u])
             for u in sorted({a.update for a in acks})
@@ -254,7 +261,9 @@ async def _round(bench: _Bench, round_no: int) -> dict[str, Any]:
     }
 
 
-def _overall(rounds: Sequence[dict[str, Any]], samples: Sequence[float]) -> dict[str, Any]:
+def _overall(
+    rounds: Sequence[dict[str, Any]], samples: Sequence[float], to_vehicle: Sequence[float]
+) -> dict[str, Any]:
     wall = sum(r["wall_s"] for r in rounds)
     moved = sum(r["messages_in"] + r["messages_out"] for r in rounds)
     cpu: dict[str, float] = {}
@@ -277,6 +286,7 @@ def _overall(rounds: Sequence[dict[str, Any]], samples: Sequence[float]) -> dict
         "messages_per_adapter_cpu_s": round(moved / proc, 1) if proc > 0 else None,
         "messages_per_adapter_loop_cpu_s": round(moved / loop, 1) if loop > 0 else None,
         "latency_ms": latency_summary(samples),
+        "until_vehicle_sent_state_ms": latency_summary(to_vehicle),
         "cpu_s": cpu,
     }
 
@@ -405,7 +415,11 @@ async def _bench(
         interface=interface,
         robots=robots,
         rounds=rounds,
-        overall=_overall(rounds, [a.latency_s * 1000 for k, a in bench.acks if k >= 1]),
+        overall=_overall(
+            rounds,
+            [a.latency_s * 1000 for k, a in bench.acks if k >= 1],
+            [ms for (k, _), ms in zip(bench.acks, bench.to_vehicle_ms, strict=True) if k >= 1],
+        ),
         adapter={
             "received": stats.received,
             "rejected": stats.rejected,

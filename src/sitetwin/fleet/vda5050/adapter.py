@@ -108,6 +108,8 @@ class OrderAck:
     """When the adapter began sending the update (first send; resends do not move it)."""
     acked: float
     """When the adapter had handled the first state showing it."""
+    stamped: float
+    """That state's own timestamp (Unix seconds, the vehicle's clock, to the millisecond)."""
 
     @property
     def latency_s(self) -> float:
@@ -612,13 +614,15 @@ class VdaAdapter:
     def _confirmed(self, v: _Vehicle, team: Team, m: Member, before: int) -> None:
         """Count (and pass on) the updates a state just confirmed."""
         now = time.perf_counter()
+        stamped = v.state.at_unix if v.state is not None else 0.0
         for update in range(before + 1, m.acked + 1):
             sent = m.first_sent.get(update)
             if sent is None:
                 continue  # tracked after a restart: we did not send it
             self.stats.orders_acked += 1
             if self.on_order_ack is not None:
-                self.on_order_ack(OrderAck(v.robot, team.vda_order_id, update, sent, now))
+                ack = OrderAck(v.robot, team.vda_order_id, update, sent, now, stamped)
+                self.on_order_ack(ack)
 
     def _clean_up(self, v: _Vehicle, s: StateView) -> None:
         """Cancel an order of ours the vehicle still works on though we gave it up."""
