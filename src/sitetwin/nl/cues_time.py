@@ -282,6 +282,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     ),
     Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
     Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
+    Spec(E, pattern(r"\bwait(?:s|ing)?\s+(?:until|till)\s+(?P<v>§TP)")),
     Spec(
         DL,
         pattern(
@@ -296,7 +297,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         DL,
         pattern(
-            r"\b(?:finished|done|completed|complete|ready|finish|over)\s+(?:by|within"
+            r"\b(?:finished|done|completed|complete|concluded|ready|finish|over)\s+(?:by|within"
             r"|no\s+later\s+than)\s+(?P<v>§TD)"
         ),
         weak=True,
@@ -305,7 +306,8 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         DL,
         pattern(
-            r"\b(?:finish|finished|complete|completed|wrap\s+up|get)\s+(?:[a-z0-9.'-]+\s+){1,5}?"
+            r"\b(?:finish|finished|complete|completed|conclude|concluded|wrap\s+up|get)\s+"
+            r"(?:[a-z0-9.'-]+\s+){1,5}?"
             r"(?:done\s+|finished\s+|completed\s+)?(?:by|within|no\s+later\s+than)\s+§H(?P<v>§TP)"
         ),
         weak=True,

@@ -12,6 +12,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from itertools import combinations
+from typing import TypeVar
 
 from sitetwin.changes import (
     AddConflict,
@@ -35,7 +36,15 @@ from sitetwin.nl.fallback import fallback_cues
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
-from sitetwin.nl.numbers import DURATION, NUMBER, compiled, parse_duration, parse_number
+from sitetwin.nl.numbers import (
+    DURATION,
+    NUMBER,
+    TIME_OR_DURATION,
+    compiled,
+    parse_duration,
+    parse_number,
+    parse_timepoint,
+)
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, tokenize
@@ -64,9 +73,14 @@ _INTERROGATIVE = re.compile(
     r"(?!(?<=^do)\s+(?:the|a|an|all|both|this|that)\b)"  # "Do the framing first" is an order
 )
 _POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please|pls|plz)\b")
+_REQUEST_IF = re.compile(
+    r"\b(?:appreciate(?:d)?(?:\s+it)?|grateful|thankful|obliged|pleased|glad|happy|helpful)"
+    r"\s+(?:\w+\s+)?if\b"
+)
+"""A formal request, not a supposition: "we would be grateful if X were done by hour 4"."""
 _DIRECTIVE = re.compile(
     r"\b(?:must|should|has\s+to|have\s+to|had\s+to|needs?\s+to|need|needs|required|requires?"
-    r"|request(?:ed|s)?|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please|pls|plz"
+    r"|request(?:ed|s)?|appreciated?|grateful|kindly|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please|pls|plz"
     r"|let's|let\s+us|schedule|prefer(?:s|red)?|asked|asks|is\s+to|are\s+to|ought\s+to|shall"
     r"|demands?|demanded|mandatory|necessary|can't|cannot|can\s+not|mustn't|shouldn't|keep)\b"
 )
@@ -101,8 +115,13 @@ _SUBJECT_KINDS = frozenset(
 )
 _CORRECTION = re.compile(
     r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
-    r"|to\s+correct)\b"
+    r"|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my))\b"
 )
+_RESTATED = (
+    rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but)\s+"
+    rf"(?:(?:actually|only|really|just|now)\s+)*(?P<v>{TIME_OR_DURATION})"
+)
+"""The amount meant, after one said wrongly: "I said hour 8 - it's hour 9"."""
 _ELLIPSIS = re.compile(
     r"^(?:so\s+(?:is|are|does|do|has|have|will)\s|same\s+(?:for|with|goes\s+for)\b)"
     r"|\b(?:too|as\s+well|also)$"
@@ -110,6 +129,7 @@ _ELLIPSIS = re.compile(
 
 
 _PART_OF = re.compile(rf"\b(?P<n>{NUMBER})\s+of\s+(?:the|our|these|those|its|their)\s+$")
+_Item = TypeVar("_Item", TaskMention, Cue)
 _PIECE = re.compile(r",\s*|\s+-+\s+|[()]|:\s")
 
 
@@ -169,6 +189,24 @@ def _undecided(m: TaskMention) -> TaskMention:
 
 def _start(cue: Cue) -> int:
     return cue.start
+
+
+_SELF_FIX = re.compile(
+    r"[\s,.:;-]*(?:(?:no|oh|uh|um|er|wait)[\s,.-]+)*(?:sorry|i\s+mean|i\s+meant|or\s+rather"
+    r"|rather|correction)\b[\s,.:-]*(?:(?:for|to|the|it's|its|it\s+is|make\s+that|is)\s+)*"
+)
+"""Between a thing said and the one meant instead: "the painting, no sorry, the inspection"."""
+
+
+def _unsaid(text: str, items: list[_Item]) -> list[_Item]:
+    """Without what a speaker took back at once ("four hours late no sorry forty minutes")."""
+    out: list[_Item] = []
+    for i, a in enumerate(items):
+        b = items[i + 1] if i + 1 < len(items) else None
+        if b is not None and a.end <= b.start and _SELF_FIX.fullmatch(text, a.end, b.start):
+            continue
+        out.append(a)
+    return out
 
 
 @dataclass
@@ -243,7 +281,9 @@ class _Reader:
     # ---------------------------------------------------------------------------- pass
 
     def run(self) -> None:
-        views = [self._view(c) for c in split_clauses(self.text)]
+        clauses = split_clauses(self.text)
+        asking = {c.sentence for c in clauses if _REQUEST_IF.search(c.text)}
+        views = [self._view(c, c.sentence in asking) for c in clauses]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
         for i, view in enumerate(views):
@@ -259,6 +299,8 @@ class _Reader:
             if _CORRECTION.search(c.text):
                 if len(self.out) == before:
                     self._correct_amount(c)
+                else:
+                    self._restate(c, before)
                 self._correct(before)
             history.extend(view.tasks)
 
@@ -351,6 +393,29 @@ class _Reader:
             if not isinstance(d, Draft) or _subject_of(d.change) not in subjects
         ]
 
+    def _restate(self, clause: Clause, before: int) -> None:
+        """ "I said the deadline is hour 8 - it's hour 9": the clause's changes, with the
+        amount it ends on."""
+        drafts = [d for d in self.out[before:] if isinstance(d, Draft)]
+        said = self._emitted[len(self._emitted) - len(drafts) :]
+        m = compiled(_RESTATED).search(self.text, clause.start, clause.end)
+        if m is None or not drafts or any(a <= m.start("v") < b for a, b in said):
+            return
+        hours = parse_timepoint(m.group("v"))
+        if hours is None:
+            return
+        for k, d in enumerate(self.out[before:], start=before):
+            if not isinstance(d, Draft):
+                continue
+            c = d.change
+            if isinstance(c, SetDuration | SetEarliestStart | SetDeadline):
+                new: Change = c.model_copy(update={"hours": hours})
+            elif isinstance(c, ShiftStart):
+                new = c.model_copy(update={"hours": hours if c.hours >= 0 else -hours})
+            else:
+                continue
+            self.out[k] = Draft(new, d.span, d.confidence)
+
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given."""
         m = compiled(DURATION).search(self.text, clause.start, clause.end)
@@ -401,7 +466,9 @@ class _Reader:
                 self._robot(cue, view, lo, hi, conf, seen)
         return last
 
-    def _view(self, clause: Clause) -> _ClauseView:
+    def _view(self, clause: Clause, request: bool = False) -> _ClauseView:
+        """``request``: the sentence asks politely ("grateful if ..., and if ..."): its "if"
+        supposes nothing."""
         t = self.text
         robots = self.linker.robots(t, clause.start, clause.end)
         masked = [(r.start, r.end) for r in robots]
@@ -417,9 +484,11 @@ class _Reader:
             if (robots or c.kind not in _ROBOT_KINDS) and (not c.weak or self._directive(clause))
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
+        tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
         body = clause.text
         asked = clause.question or bool(_INTERROGATIVE.match(body))
-        skipped = (asked and not _POLITE.search(body)) or bool(_HYPOTHETICAL.search(body))
+        supposed = not request and bool(_HYPOTHETICAL.search(body))
+        skipped = (asked and not _POLITE.search(body)) or supposed
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         return _ClauseView(clause, tasks, robots, cues, skipped)
 

@@ -1,4 +1,5 @@
-"""Misspelt cue words ("delayd", "postponned", "minuts") repaired before cues are matched.
+"""Misspelt cue words ("delayd", "postponned", "minuts") and misheard ones ("an our late",
+``homophones``) repaired before cues are matched.
 
 Task and robot names are matched with typo tolerance by linking; the words *around* them
 (delayed, postponed, minutes, tomorrow) are matched by exact regexes, so a foreman's typo
@@ -18,6 +19,7 @@ from functools import lru_cache
 from rapidfuzz.distance import OSA
 
 from sitetwin.nl.cues import cue_words
+from sitetwin.nl.homophones import sound_alikes
 from sitetwin.nl.lexicon import GENERIC, NOT_TYPOS, PHRASE_END, STOP
 from sitetwin.nl.text import canon, synonym_words
 
@@ -97,18 +99,25 @@ def repair(text: str, known: Iterable[str] = ()) -> Repaired:
     """``text`` (normalised) with misspelt cue words replaced; ``known`` words stay."""
     keep = frozenset(known) | _ENGLISH | NOT_TYPOS | GENERIC | PHRASE_END | STOP
     keep = keep | synonym_words()
+    edits = sound_alikes(text)
+    heard = {s for s, _, _ in edits}
+    for m in _WORD_RE.finditer(text):
+        if m.start() in heard:
+            continue
+        if (fixed := _fix(m.group(), keep)) is not None:
+            edits.append((m.start(), m.end(), fixed))
+    edits.sort()
     parts: list[str] = []
     origin: list[int] = []
     last = 0
-    for m in _WORD_RE.finditer(text):
-        fixed = _fix(m.group(), keep)
-        if fixed is None:
+    for start, end, fixed in edits:
+        if start < last:
             continue
-        parts.append(text[last : m.start()])
-        origin.extend(range(last, m.start()))
+        parts.append(text[last:start])
+        origin.extend(range(last, start))
         parts.append(fixed)
-        origin.extend(min(m.start() + k, m.end() - 1) for k in range(len(fixed)))
-        last = m.end()
+        origin.extend(min(start + k, end - 1) for k in range(len(fixed)))
+        last = end
     if not parts:
         return Repaired(text, tuple(range(len(text) + 1)))
     parts.append(text[last:])
