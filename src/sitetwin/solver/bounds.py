@@ -156,10 +156,12 @@ def _prefix_dp(inst: Instance, ids: list[str], head: dict[str, int], machines: i
             if p in index:
                 preds[index[t]] |= 1 << index[p]
 
+    by_head = sorted(range(n), key=lambda k: rel[k])
+
     def makespan(mask: int) -> int:
         """A lower bound on the makespan of ``mask``; exact (earliest head first) on one
         machine, else max over release thresholds t of t + (work released from t) / machines."""
-        members = sorted((k for k in range(n) if mask >> k & 1), key=lambda k: rel[k])
+        members = [k for k in by_head if mask >> k & 1]
         if machines == 1:
             time = 0
             for k in members:

@@ -7,21 +7,50 @@ after solving (``solver.assign``).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from itertools import pairwise
 
 from ortools.sat.python import cp_model
 
 from sitetwin.solver.assign import Scheduled, changes_lower_bound
-from sitetwin.solver.bounds import conflict_cliques, end_sum_bounds
+from sitetwin.solver.bounds import EndSumBound, conflict_cliques, end_sum_bounds
 from sitetwin.solver.instance import Instance, Mode
 from sitetwin.solver.objective import deviation, time_deviation
 from sitetwin.solver.symmetry import identical_copies
 
-__all__ = ["PooledModel"]
+__all__ = ["PooledModel", "Redundant"]
 
 LinearExpr = cp_model.LinearExpr
+
+
+class _Model(cp_model.CpModel):
+    """A CpModel without the camel-case aliases OR-Tools adds to every new model (~1 ms)."""
+
+    def _add_pre_pep8_methods(self) -> None:
+        pass
+
+
+@dataclass(frozen=True)
+class Redundant:
+    """Symmetry breaking and bounds that no plan needs but that speed up the proof.
+
+    Computed once per solve and shared by its phases (the makespan phase needs no
+    ``sum(end)`` bounds).
+    """
+
+    copies: tuple[tuple[str, ...], ...] = ()
+    end_sums: tuple[EndSumBound, ...] = ()
+
+    @classmethod
+    def of(cls, inst: Instance, *, end_sums: bool = True) -> Redundant:
+        return cls(
+            copies=tuple(tuple(c) for c in identical_copies(inst)),
+            end_sums=tuple(end_sum_bounds(inst)) if end_sums else (),
+        )
+
+    def with_end_sums(self, inst: Instance) -> Redundant:
+        return Redundant(self.copies, tuple(end_sum_bounds(inst)))
 
 
 @dataclass
@@ -47,10 +76,17 @@ class PooledModel:
     bound that the robot assignment after the solve usually meets).
     """
 
-    def __init__(self, inst: Instance, *, soft: bool = False, robots: bool = False) -> None:
+    def __init__(
+        self,
+        inst: Instance,
+        *,
+        soft: bool = False,
+        robots: bool = False,
+        redundant: Redundant | None = None,
+    ) -> None:
         self.inst = inst
         self.soft = soft
-        self.model = cp_model.CpModel()
+        self.model: cp_model.CpModel = _Model()
         self.assumptions: dict[int, str] = {}
         self.assumption_literals: list[cp_model.IntVar] = []
         self.vars: dict[str, _TaskVars] = {}
@@ -68,8 +104,9 @@ class PooledModel:
         elif inst.previous and robots:
             self._add_robot_choice()
         elif not soft:
-            self._break_copy_symmetry()
-            self._add_end_sum_bounds()
+            extra = redundant if redundant is not None else Redundant.of(inst)
+            self._break_copy_symmetry(extra.copies)
+            self._add_end_sum_bounds(extra.end_sums)
 
     # -- variables -------------------------------------------------------------------------
 
@@ -212,9 +249,9 @@ class PooledModel:
             if len(intervals) > 1:
                 m.add_no_overlap(intervals)
 
-    def _add_end_sum_bounds(self) -> None:
+    def _add_end_sum_bounds(self, bounds: Iterable[EndSumBound]) -> None:
         """Redundant machine-relaxation bounds on sums of ends (see ``solver.bounds``)."""
-        for b in end_sum_bounds(self.inst):
+        for b in bounds:
             self.model.add(cp_model.LinearExpr.sum([self.vars[t].end for t in b.tasks]) >= b.value)
 
     def _add_unit_assignment(self) -> None:
@@ -273,9 +310,9 @@ class PooledModel:
         if sum(n for _, n in busy) > len(up):
             m.add_cumulative([iv for iv, _ in busy], [n for _, n in busy], len(up))
 
-    def _break_copy_symmetry(self) -> None:
+    def _break_copy_symmetry(self, chains: Iterable[Sequence[str]]) -> None:
         """Identical copies of a task group are interchangeable: order them by one task."""
-        for chain in identical_copies(self.inst):
+        for chain in chains:
             for a, b in pairwise(chain):
                 self.model.add(self.vars[a].start <= self.vars[b].start)
 

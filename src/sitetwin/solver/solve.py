@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cached_property
+
 from ortools.sat.python import cp_model
 
 from sitetwin.domain.models import Assignment, Plan, Project
@@ -23,7 +25,7 @@ from sitetwin.solver.objective import (
     sorted_plan,
 )
 from sitetwin.solver.options import SolveOptions
-from sitetwin.solver.pooled import PooledModel
+from sitetwin.solver.pooled import PooledModel, Redundant
 from sitetwin.solver.result import ModelSize, Result, Status
 from sitetwin.solver.warmstart import warm_start
 
@@ -112,10 +114,11 @@ class _Solve:
         self.opt = inst.options
         self.clock = clock
         self.objective = IntegerObjective(self.opt)
+        self.for_makespan = Redundant.of(inst, end_sums=False)
 
     def run(self) -> Result:
         # Phase 1: makespan alone. Fast, and its optimum is a valid bound for the full objective.
-        first = PooledModel(self.inst)
+        first = PooledModel(self.inst, redundant=self.for_makespan)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
         s1 = new_solver(self.opt, self._first_phase_limit(), tasks=len(self.inst.tasks))
@@ -146,6 +149,11 @@ class _Solve:
             return self._finish(second, s2, status)
         return self._replanned(second, s2, status, (best_makespan, makespan_bound))
 
+    @cached_property
+    def redundant(self) -> Redundant:
+        """The makespan phase's symmetry breaking plus the ``sum(end)`` bounds."""
+        return self.for_makespan.with_end_sums(self.inst)
+
     def _first_phase_limit(self) -> float:
         """All the time on small instances (phase 1 proves in a blink); a share on large ones,
         where the makespan is rarely proven and the full objective needs time too."""
@@ -157,7 +165,7 @@ class _Solve:
         self, best_makespan: int, makespan_bound: int, *, robots: bool = False, at_least: int = 0
     ) -> PooledModel:
         """The full objective, with what phase 1 (and a relaxation) proved about it."""
-        pm = PooledModel(self.inst, robots=robots)
+        pm = PooledModel(self.inst, robots=robots, redundant=self.redundant)
         if self.opt.lexicographic:
             pm.model.add(pm.makespan <= best_makespan)
         pm.model.add(pm.makespan >= makespan_bound)
