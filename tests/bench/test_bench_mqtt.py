@@ -47,7 +47,7 @@ def check_report(out: Path, vehicles: int, rounds: int) -> dict[str, Any]:
         part = r["until_vehicle_sent_state_ms"]  # clocks to the ms: within 1 ms of the whole
         assert part["n"] == 2 * vehicles and part["max"] <= r["latency_ms"]["max"] + 1
         assert sorted(r["latency_ms_by_update"]) == ["0", "1"]
-        assert r["all_new_orders_acked_ms"] > 0
+        assert 0 < r["dispatch_ms"] < r["all_new_orders_acked_ms"]
         assert r["cpu_s"]["adapter_loop"] > 0
     o = report["overall"]
     assert o["orders"] == o["finished"] == vehicles * rounds

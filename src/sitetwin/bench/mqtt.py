@@ -49,6 +49,9 @@ def mqtt_cmd(
     ] = 1,
     speed: Annotated[float, typer.Option(min=1, help="Site hours per real hour.")] = 600.0,
     work: Annotated[float, typer.Option(min=1, help="Site seconds of work per task.")] = 120.0,
+    spread: Annotated[
+        float, typer.Option(min=0, help="Seconds to spread a round's dispatches over (0: burst).")
+    ] = 0.0,
     state_every: Annotated[
         float, typer.Option(min=0.05, help="Real seconds between periodic states.")
     ] = 1.0,
@@ -83,6 +86,7 @@ def mqtt_cmd(
             speed=speed,
             work_s=work,
             state_every_s=state_every,
+            spread_s=spread,
             target_p95_ms=target_p95,
         )
     except SiteTwinError as e:
@@ -100,11 +104,12 @@ def mqtt_cmd(
             "emulators": emulators,
             "speed": speed,
             "work": work,
+            "spread": spread,
             "state_every": state_every,
             "target_p95": target_p95,
         },
         {"vehicles": 100, "rounds": 5, "emulators": 1, "speed": 600.0, "work": 120.0}
-        | {"state_every": 1.0, "target_p95": 20.0},
+        | {"spread": 0.0, "state_every": 1.0, "target_p95": 20.0},
     )
     machine = machine_info()
     # the adapter runs as in `sitetwin serve`, which sets this GIL switch interval

@@ -72,6 +72,7 @@ def markdown(result: MqttBenchResult, command: str, machine: Mapping[str, Any]) 
             str(r["messages_in"] + r["messages_out"]),
             str(r["messages_per_s"]),
             *_ms(r["latency_ms"])[1:4],
+            str(r["dispatch_ms"]),
             str(r["all_new_orders_acked_ms"]),
             ", ".join(f"{k} {v}" for k, v in r["cpu_s"].items()),
         ]
@@ -115,7 +116,9 @@ def markdown(result: MqttBenchResult, command: str, machine: Mapping[str, Any]) 
         f"{c.state_every_s:g} s besides those on every change) and sitetwin's `VdaAdapter` in the "
         f"bench's process, on {'a mosquitto the bench started at ' * result.broker_started}"
         f"{result.broker} (interface `{result.interface}`, QoS 1, every message schema-checked "
-        "on both sides). Each round dispatches one task to every vehicle at once: update 0 "
+        "on both sides). Each round dispatches one task to every vehicle "
+        + (f"spread evenly over {c.spread_s:g} s" if c.spread_s else "at once (a burst)")
+        + ": update 0 "
         "sends it to a staging node at the work place, update 1 releases the work when it "
         f"stands there; {c.work_s:g} site seconds of work. The round ends when every task's "
         "finished report is in. Latency: from the adapter beginning to send an order update to "
@@ -136,6 +139,7 @@ def markdown(result: MqttBenchResult, command: str, machine: Mapping[str, Any]) 
                 "p50 (ms)",
                 "p95 (ms)",
                 "max (ms)",
+                "all dispatched after (ms)",
                 "all update 0 acked after (ms)",
                 "CPU (s)",
             ],

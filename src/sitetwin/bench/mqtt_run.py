@@ -4,8 +4,9 @@ Setup: a broker (ours, or ``--broker``), a fleet file of N vehicles of the paper
 a fresh interface name (so a shared broker's other traffic is not ours), ``sitetwin
 robot-emulator`` in its own process(es), and ``VdaAdapter`` in this process, its reports taken
 and acknowledged as the twin would. Each round dispatches one single-robot task to *every*
-vehicle at once; the adapter sends update 0 (drive to the staging node), then update 1 (do the
-work) when the vehicle stands there; the round ends when every task's finished report is in.
+vehicle at once (or spread evenly over ``spread_s``); the adapter sends update 0 (drive to the
+staging node), then update 1 (do the work) when the vehicle stands there; the round ends when
+every task's finished report is in.
 
 Measured per round: every order update's latency from the adapter beginning to send it to the
 adapter having handled the first state that shows it (``VdaAdapter.on_order_ack``) — and the
@@ -63,6 +64,8 @@ class MqttBenchConfig(BaseModel):
     """Site seconds of work per task."""
     state_every_s: Annotated[float, Field(ge=0.05)] = 1.0
     """Real seconds between a vehicle's periodic states (on top of those on every change)."""
+    spread_s: Annotated[float, Field(ge=0)] = 0.0
+    """Real seconds the round's dispatches are spread over, evenly (0: all at once, a burst)."""
     pause_s: Annotated[float, Field(ge=0)] = 0.5
     """Real seconds between rounds, for the last states to settle."""
     round_timeout_s: Annotated[float, Field(gt=0)] = 120.0
@@ -217,8 +220,12 @@ async def _round(bench: _Bench, round_no: int) -> dict[str, Any]:
     bench.current = rnd
     first = len(bench.acks)
     before = bench.counters()
-    for order in rnd.orders.values():
+    gap = config.spread_s / len(rnd.orders)
+    for i, order in enumerate(rnd.orders.values()):
+        if gap and i:
+            await asyncio.sleep(gap)
         await bench.adapter.dispatch(order)
+    dispatched = time.perf_counter()
     timed_out = False
     try:
         await asyncio.wait_for(rnd.done.wait(), config.round_timeout_s)
@@ -246,6 +253,7 @@ async def _round(bench: _Bench, round_no: int) -> dict[str, Any]:
         "messages_in": int(_delta(before, after, "in") or 0),
         "messages_out": int(_delta(before, after, "out") or 0),
         "messages_per_s": round(moved / wall, 1) if wall > 0 else None,
+        "dispatch_ms": round((dispatched - float(before["t"] or 0)) * 1000, 3),
         "all_new_orders_acked_ms": round(burst, 3) if burst is not None else None,
         "latency_ms": latency_summary(ms),
         "until_vehicle_sent_state_ms": latency_summary(bench.to_vehicle_ms[first:]),
