@@ -15,7 +15,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"(?<!laid\s)(?<!shut\s)(?<!upside\s)(?<!written\s)(?<!wrote\s)down|shut\s+down"
             r"|out\s+of\s+(?:service|order|action|commission|power|battery|charge|juice)"
             r"|broken(?:\s+down)?|broke(?:\s+down)?|breaks?\s+down|offline|inoperable|inoperative"
-            r"|unavailable|not\s+available|no\s+longer\s+available|damaged|malfunction(?:ing|ed|s)?"
+            r"|unavailable|not\s+(?:be\s+)?available|no\s+longer\s+(?:be\s+)?available|damaged|malfunction(?:ing|ed|s)?"
             r"|faulty|defective|stuck|failed|fails|died|dead|lost|missing"
             r"|r[au]n\s+out\s+of\s+(?:power|battery|charge|juice)|not\s+charged|uncharged"
             r"|(?:battery|batteries)\s+(?:is\s+|are\s+|went\s+|ran\s+)?(?:dead|flat|empty|drained)"

@@ -173,7 +173,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         S,
         pattern(
-            r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed\s+back|set\s+back"
+            r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed(?:\s+back|\s+out)?|set\s+back"
             r"|held\s+up|held\s+back|put\s+back|deferred|behind(?:\s+schedule)?|slipped|slips"
             r"|slip|moved\s+back|starts?\s+later|starting\s+later)\s+(?:(?:by|for|of)\s+)?§H"
             r"(?P<v>§D)"

@@ -55,10 +55,10 @@ _CLASSES: dict[str, str] = {
     "down": "down broken broke dead offline fault faulty failed failure lost fewer removed "
     "withdrawn out depot workshop repair maintenance battery flat died crashed unavailable "
     "missing gone calibration charging service servicing tyre tire puncture "
-    "decommissioned recalled",
+    "decommissioned recalled leak leaking",
     "added": "more extra additional another new arrived arriving arrive added joined rented "
     "hired loan borrowed delivered commissioned coming got gets received showed plus",
-    "back": "back fixed repaired returned restored online operational again working",
+    "back": "back fixed repaired returned restored online operational again",
 }
 _NEGATION = re.compile(r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't)\b")
 _RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\b")
@@ -163,6 +163,17 @@ def fallback_cues(
     return []
 
 
+_FROM_PLACE = re.compile(r"\b(?:from|off|out\s+of)\s+(?:the\s+|our\s+|a\s+)?$")
+_CHARGED = frozenset({"charged", "serviced", "repaired", "calibrated"})
+
+
+def _down(text: str, start: int, tok: Token) -> bool:
+    """A down word that says so: not "charged" (done), not "*from the* depot" (arriving)."""
+    if tok.text in _CHARGED:
+        return False
+    return not _FROM_PLACE.search(text, start, tok.start)
+
+
 def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) -> list[Cue]:
     body = text[start:end]
     if _FINE.search(body):
@@ -175,8 +186,9 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
         n = parse_number(m3.group("n"))
         if n is not None and n >= 1 and n == int(n):
             return [Cue(Kind.ROBOT_DOWN, start + m3.start(), start + m3.end(), float(n))]
+    words = {**words, "down": [t for t in words.get("down", []) if _down(text, start, t)]}
     for name, kind in (("down", Kind.ROBOT_DOWN), ("back", Kind.ROBOT_BACK)):
-        if name in words and not (name == "down" and "back" in words):
+        if words.get(name) and not (name == "down" and "back" in words):
             tok = words[name][0]
             if not _negated_before(text, start, tok.start):
                 return [Cue(kind, tok.start, tok.end)]

@@ -33,7 +33,7 @@ GENERIC = frozenset(
     canon(w)
     for w in _set(
         "task job work works activity step phase operation process thing stuff part "
-        "construction site project area room building floor level crew team"
+        "construction site project area room building floor level crew team material materials"
     )
 )
 # English words that look like catalogue words to a fuzzy matcher but are not typos of them.

@@ -29,7 +29,8 @@ __all__ = ["ROBOT_WORDS", "Group", "LinkIndex", "Word", "canons_of", "words_of"]
 
 _FUZZY_CUTOFF = 82.0
 _LOOKUPS = 50_000
-ROBOT_WORDS = ("robot", "bot")
+ROBOT_WORDS = ("robot", "bot", "arm")
+"""Nouns that name a robot of any type ("the suction arm"; "a heavy lifter", see ``text``)."""
 
 
 def words_of(text: str) -> list[str]:

@@ -12,7 +12,7 @@ from sitetwin.nl.lexicon import (
 )
 from sitetwin.nl.link_index import LinkIndex, Word
 from sitetwin.nl.mentions import RobotMention
-from sitetwin.nl.numbers import COUNT, Count, parse_count
+from sitetwin.nl.numbers import COUNT, Count, parse_count, parse_ordinal
 from sitetwin.nl.text import Token, canon
 
 __all__ = ["RobotLinks"]
@@ -21,7 +21,8 @@ _COUNT_BEFORE = re.compile(
     r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
     rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
     r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
-    r"|fifth)\s+)?(?:[a-z]+-)?$"  # "two *paint-*spraying robots": a modifier the name lacks
+    r"|fifth|\d+(?:nd|rd|th))\s+)?"
+    r"(?:[a-z]+-)?$"  # "two *paint-*spraying robots": a modifier the name lacks
 )
 
 
@@ -180,7 +181,10 @@ class RobotLinks(LinkIndex):
                 prev = words[lo - 1][0]
                 if prev.text in DETERMINERS or prev.text in PREPOSITIONS:
                     break
-                if parse_count(prev.text) is not None or prev.text in (
+                ordinal = parse_ordinal(prev.text) is not None or prev.text in ("nd", "rd", "th")
+                if ordinal or parse_count(prev.text) is not None:
+                    break  # "a *third* cargo bot": how many, not what kind
+                if prev.text in (
                     "more",
                     "additional",
                     "extra",

@@ -122,6 +122,10 @@ _RESTATED = (
     rf"(?:(?:actually|only|really|just|now)\s+)*(?P<v>{TIME_OR_DURATION})"
 )
 """The amount meant, after one said wrongly: "I said hour 8 - it's hour 9"."""
+_SO = re.compile(
+    r"^\W*(?:so|which\s+means|that\s+means|meaning|i\.e\.|thus|hence|therefore"
+    r"|as\s+a\s+result)\b"
+)
 _ELLIPSIS = re.compile(
     r"^(?:so\s+(?:is|are|does|do|has|have|will)\s|same\s+(?:for|with|goes\s+for)\b)"
     r"|\b(?:too|as\s+well|also)$"
@@ -231,6 +235,8 @@ class _Reader:
     out: list[Draft | Clarification] = field(default_factory=list)
     _emitted: list[tuple[int, int]] = field(default_factory=list)
     """The span (of the repaired text) of every draft emitted, in order."""
+    _last: tuple[Cue, float] | None = None
+    """The last subject cue the clause just read had, for an ellipsis after it."""
 
     def __post_init__(self) -> None:
         self.linker = linker_for(self.project)
@@ -286,23 +292,58 @@ class _Reader:
         views = [self._view(c, c.sentence in asking) for c in clauses]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
+        said: set[tuple[str, ...]] = set()
         for i, view in enumerate(views):
             if view.skipped:  # asks or supposes; still names what "it" may refer to next
                 history.extend(view.tasks)
                 continue
-            c = view.clause
             before = len(self.out)
-            if not view.cues and last is not None and self._ellipsis(views, i):
-                self._again(last[0], view, last[1] * CARRIED)
-            last = self._clause(views, i, history) or last
-            self._fallback(views, i, history, before)
-            if _CORRECTION.search(c.text):
-                if len(self.out) == before:
-                    self._correct_amount(c)
-                else:
-                    self._restate(c, before)
-                self._correct(before)
+            self._read(views, i, history, last)
+            if i and self._consequence(views, i):  # "..., so we have one more cargo robot"
+                self.out[before:] = [
+                    d
+                    for d in self.out[before:]
+                    if not (isinstance(d, Draft) and self._about(d.change) in said)
+                ]
+            said = {self._about(d.change) for d in self.out[before:] if isinstance(d, Draft)}
+            last = self._last or last
             history.extend(view.tasks)
+
+    def _consequence(self, views: list[_ClauseView], i: int) -> bool:
+        """The clause follows from the one before ("so", "which means") in one sentence."""
+        prev, c = views[i - 1].clause, views[i].clause
+        lead = self.text[prev.end : c.start] + " " + c.text[:20]
+        return prev.sentence == c.sentence and bool(_SO.search(lead))
+
+    def _about(self, change: Change) -> tuple[str, ...]:
+        """What a change is about, a robot as its type (a robot down is one fewer of them)."""
+        if isinstance(change, RobotDown | RobotUp):
+            return ("robot", self.project.robot_by_id[change.robot].type)
+        if isinstance(change, RobotCount):
+            return ("robot", change.robot_type)
+        return _subject_of(change)
+
+    def _read(
+        self,
+        views: list[_ClauseView],
+        i: int,
+        history: list[TaskMention],
+        last: tuple[Cue, float] | None,
+    ) -> None:
+        """One clause: its cues, an ellipsis, the fallback reading, corrections."""
+        view = views[i]
+        c = view.clause
+        before = len(self.out)
+        if not view.cues and last is not None and self._ellipsis(views, i):
+            self._again(last[0], view, last[1] * CARRIED)
+        self._last = self._clause(views, i, history)
+        self._fallback(views, i, history, before)
+        if _CORRECTION.search(c.text):
+            if len(self.out) == before:
+                self._correct_amount(c)
+            else:
+                self._restate(c, before)
+            self._correct(before)
 
     def _fallback(
         self, views: list[_ClauseView], i: int, history: list[TaskMention], before: int

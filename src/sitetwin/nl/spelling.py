@@ -40,7 +40,8 @@ _ENGLISH = frozenset(
         farther fellows hollow auction aground insider litter seconds happens projects
         upgraded shaped shaper loving leased lasted lifted gifted turner tuned
         hauling wording wanted wanting waiting writing wiring filled trained grilled
-        started startled stolen stooped
+        started startled stolen stooped unchanged
+        lifter lifters loader loaders
         """,
     )
 )

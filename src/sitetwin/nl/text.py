@@ -24,6 +24,8 @@ _PHRASES = {
     "put in": "instal",
     "drop-off": "dropoff ",
     "b/c": "bc ",
+    "heavy lifter": "heavy robot ",  # not "lifter": its stem is that of "lifted"
+    "heavy lifters": "heavy robots ",
 }
 """Two-word names of one thing, rewritten to the one word at the same length."""
 _PHRASE_RE = re.compile(r"\b(?:" + "|".join(re.escape(p) for p in _PHRASES) + r")(?![\w])")
@@ -127,7 +129,7 @@ _TASK_SYNONYMS: dict[str, tuple[str, ...]] = {
     "duct": ("ductwork", "ducting", "ventilation"),
     "electrical": ("electric", "electrics"),
     "inspect": ("inspection", "survey", "walkthrough", "walkthru", "walkround"),
-    "paint": ("painting", "painter"),
+    "paint": ("painting", "painter", "coating", "coat"),
 }
 
 
