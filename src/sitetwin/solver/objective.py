@@ -112,14 +112,20 @@ def time_deviation(
 
 
 class Clock:
-    """Time left of the solve's budget, shared by its phases."""
+    """Time left of the solve's budget, shared by its phases.
+
+    A solve that runs to its limit still has to read its plan out and assign robots
+    (~20 ms at 300 tasks): 2% of the limit, at most 50 ms, is kept for that, so a solve
+    ends within its limit.
+    """
 
     def __init__(self, limit_s: float) -> None:
         self.limit_s = limit_s
+        self.reserve_s = min(0.02 * limit_s, 0.05)
         self.started = time.monotonic()
 
     def left(self) -> float:
-        return max(self.limit_s - self.elapsed(), 0.05)
+        return max(self.limit_s - self.reserve_s - self.elapsed(), 0.05)
 
     def elapsed(self) -> float:
         return time.monotonic() - self.started
@@ -129,8 +135,13 @@ PROOF_SEARCH_MAX_TASKS = 40
 """Up to this size two complete searches beat CP-SAT's search + LNS default on 2 workers."""
 
 
-def new_solver(options: SolveOptions, time_limit: float, *, tasks: int = 0) -> cp_model.CpSolver:
-    """A CP-SAT solver with the options' limits, workers and seed, tuned to the size."""
+def new_solver(
+    options: SolveOptions, time_limit: float, *, tasks: int = 0, cliques: bool = False
+) -> cp_model.CpSolver:
+    """A CP-SAT solver with the options' limits, workers and seed, tuned to the size.
+
+    ``cliques``: the model has conflict cliques (NoOverlaps of three or more tasks).
+    """
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = time_limit
     s.parameters.num_workers = options.workers
@@ -144,7 +155,9 @@ def new_solver(options: SolveOptions, time_limit: float, *, tasks: int = 0) -> c
         # solution); what takes time is the proof. Two complete tree searches prove 5-10x
         # faster than CP-SAT's 2-worker default of one search plus LNS. On large instances
         # (FJSP mk08: 587 vs 523 at 30 s) the plan found matters more: keep LNS there.
-        s.parameters.subsolvers.extend(["default_lp", "pseudo_costs"])
+        # With conflict cliques the stronger LP pays (paper conflict family, 120 instances:
+        # 7% less CPU, slowest 0.79 -> 0.52 s CPU); without, it costs (+29% on easy ones).
+        s.parameters.subsolvers.extend(["max_lp" if cliques else "default_lp", "pseudo_costs"])
         s.parameters.num_full_subsolvers = 2
     return s
 

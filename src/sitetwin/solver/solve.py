@@ -14,6 +14,7 @@ from sitetwin.solver.assign import (
     changes_lower_bound,
     robot_changes,
 )
+from sitetwin.solver.bounds import conflict_cliques
 from sitetwin.solver.instance import Instance, build_instance, coarsened
 from sitetwin.solver.objective import (
     PROOF_SEARCH_MAX_TASKS,
@@ -121,7 +122,7 @@ class _Solve:
         first = PooledModel(self.inst, redundant=self.for_makespan)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
-        s1 = new_solver(self.opt, self._first_phase_limit(), tasks=len(self.inst.tasks))
+        s1 = self._solver(self._first_phase_limit())
         st1 = s1.solve(first.model)
         if st1 == cp_model.INFEASIBLE:
             return self._infeasible(first)
@@ -137,7 +138,7 @@ class _Solve:
 
         second = self._full_model(best_makespan, makespan_bound)
         self._hint_from(second, first, s1)
-        s2 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
+        s2 = self._solver(self.clock.left())
         st2 = s2.solve(second.model)
         if st2 not in STATUS or st2 == cp_model.INFEASIBLE:
             # Keep phase 1's plan: feasible, only not polished.
@@ -148,6 +149,14 @@ class _Solve:
         if not self.inst.previous or self.inst.assignment:
             return self._finish(second, s2, status)
         return self._replanned(second, s2, status, (best_makespan, makespan_bound))
+
+    @cached_property
+    def _cliques(self) -> bool:
+        return any(len(c) > 2 for c in conflict_cliques(self.inst.conflicts))
+
+    def _solver(self, limit: float) -> cp_model.CpSolver:
+        """A solver tuned to this instance's size and conflict cliques."""
+        return new_solver(self.opt, limit, tasks=len(self.inst.tasks), cliques=self._cliques)
 
     @cached_property
     def redundant(self) -> Redundant:
@@ -202,7 +211,7 @@ class _Solve:
         if len(self.inst.tasks) <= EXACT_REPLAN_MAX_TASKS:
             full = self._full_model(*makespan, robots=True, at_least=int(s.best_objective_bound))
             self._hint_plan(full, scheduled, teams)
-            s3 = new_solver(self.opt, self.clock.left(), tasks=len(self.inst.tasks))
+            s3 = self._solver(self.clock.left())
             st3 = s3.solve(full.model)
             if st3 in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 proven = status is Status.OPTIMAL and st3 == cp_model.OPTIMAL
