@@ -122,3 +122,26 @@ def test_a_large_replan_is_a_checked_plan_whose_objective_is_its_own() -> None:
     assert result.objective == pytest.approx(evaluate(inst, result.plan))
     assert result.bound <= result.objective + 1e-6
     assert result.wall_s < 3.5
+
+
+def test_identical_copies_are_not_interchangeable_in_a_replan() -> None:
+    """a.2 ran before a in the old plan; ordering the copies a first would cost deviation."""
+    project = Project.model_validate(
+        {
+            "robot_types": {"A": {"capabilities": ["c"]}},
+            "tasks": {
+                "a": {"duration_hours": 1, "requires": ["c"]},
+                "a.2": {"duration_hours": 1, "requires": ["c"], "template": "a"},
+            },
+            "fleet": {"A": 1},
+        }
+    )
+    old = Plan.model_validate(
+        {"tasks": [{"id": "a.2", "start_hours": 0.5, "end_hours": 1.5, "robots": ["A-1"]},
+                   {"id": "a", "start_hours": 1.5, "end_hours": 2.5, "robots": ["A-1"]}]}
+    )  # fmt: skip
+    pooled = replan(project, old, 0.0, OPTIONS)
+    bigm = solve_bigm(project, OPTIONS, previous=old, at_hours=0.0)
+    assert pooled.status is bigm.status is Status.OPTIMAL and pooled.plan is not None
+    assert pooled.objective == pytest.approx(bigm.objective)
+    assert pooled.plan.by_id["a.2"].start_hours == 0.0, "a.2 stays first, moved forward"

@@ -61,8 +61,11 @@ def _labels(inst: Instance, rounds: int = 3) -> dict[str, str]:
 
 
 def identical_copies(inst: Instance) -> list[list[str]]:
-    """Chains of representative task ids, one per identical copy, in id order."""
-    if inst.frozen:
+    """Chains of representative task ids, one per identical copy, in id order.
+
+    None in a replan: the old plan gives each copy its own times and robots to deviate from.
+    """
+    if inst.frozen or inst.previous:
         return []
     label = _labels(inst)
     conflicts = {frozenset(p) for p in inst.conflicts}
