@@ -302,6 +302,15 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
         weak=True,
     ),
+    # "we need the window frames installed by hour 4"
+    Spec(
+        DL,
+        pattern(
+            r"\b(?:need|needs|want|wants|require|requires|expect|expects)\s+(?:[a-z0-9.'-]+\s+)"
+            r"{1,5}?(?:done|finished|completed|installed|ready|in|up|wrapped\s+up)\s+(?:by"
+            r"|before|no\s+later\s+than)\s+§H(?P<v>§TP)"
+        ),
+    ),
     # "asked us to finish the site inspection by hour 4"
     Spec(
         DL,

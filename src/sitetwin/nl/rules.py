@@ -202,6 +202,10 @@ _SELF_FIX = re.compile(
 """Between a thing said and the one meant instead: "the painting, no sorry, the inspection"."""
 
 
+_TOOL = re.compile(r"\b(?:with|using|via|by|thanks\s+to)\s+(?:the|a|an|our|its|their)?\s*$")
+_TAKEN_BACK = re.compile(r"\bno\W+(?:sorry|wait|i\s+mean)\b")
+
+
 def _unsaid(text: str, items: list[_Item]) -> list[_Item]:
     """Without what a speaker took back at once ("four hours late no sorry forty minutes")."""
     out: list[_Item] = []
@@ -369,6 +373,28 @@ class _Reader:
             piece = Clause(s, e, self.text[s:e], c.sentence, c.question)
             piece_view = _ClauseView(piece, tasks, robots, [], False)
             self._guess(views, i, piece_view, history, None, since=before)
+        self._robot_tail(views, i, history, before)
+
+    def _robot_tail(
+        self, views: list[_ClauseView], i: int, history: list[TaskMention], before: int
+    ) -> None:
+        """A robot no change was read for, in a run-on clause that read others ("... and
+        one of the cargo bots is out"): read from it to the next thing named."""
+        view = views[i]
+        c = view.clause
+        names = sorted([*view.tasks, *view.robots], key=lambda m: m.start)
+        for r in view.robots:
+            n = sum(isinstance(d, Draft) for d in self.out[before:])
+            said = self._emitted[len(self._emitted) - n :]
+            if any(a < r.end and r.start < b for a, b in said):
+                continue
+            end = min((m.start for m in names if m.start >= r.end), default=c.end)
+            if _TOOL.search(self.text, c.start, r.start) or not fallback_cues(
+                self.text, r.end, end, [], [r]
+            ):
+                continue  # "with the new lifter": a means; or nothing said of it after it
+            piece = Clause(r.start, end, self.text[r.start : end], c.sentence, c.question)
+            self._guess(views, i, _ClauseView(piece, [], [r], [], False), history, None, before)
 
     def _guess(
         self,
@@ -534,7 +560,7 @@ class _Reader:
         return _ClauseView(clause, tasks, robots, cues, skipped)
 
     def _negated(self, cue: Cue, lo: int) -> bool:
-        before = self.text[lo : cue.start]
+        before = _TAKEN_BACK.sub(" ", self.text[lo : cue.start])  # "no sorry, 40 min late"
         words = before.split()[-3:]
         return bool(_NEGATION.search(" ".join(words)))
 
@@ -662,6 +688,10 @@ class _Reader:
             return m
         if m.words & self._verb_canons or said & _WORK:  # "the conduit *guys* are late"
             return _undecided(m) if m.default else m
+        if m.default and any(
+            t.text.endswith(("ing", "work")) for t in tokenize(self.text, m.start, m.end)
+        ):
+            return m  # "the glazing", "the ductwork": a word for the work itself
         moves = [c for c in m.candidates if c in self.linker.transport]
         if len(moves) > 1:
             moves = [c for c in moves if self.linker.nouns(c) == set(m.words) - GENERIC]
@@ -853,6 +883,8 @@ class _Reader:
                 if not _COORDINATION.match(self.text[group[-1].end : r.start]):
                     break
                 group.append(r)
+        if cue.kind is Kind.ROBOT_ADDED:  # "got another sprayer from the yard + a 2nd rover"
+            group += [r for r in after if r.addition and r.start > group[-1].end]
         span = self._span((cue.start, cue.end), *[(r.start, r.end) for r in group])
         for r in group:
             key = ("robot", str(r.start))

@@ -1,5 +1,6 @@
 """Misspelt cue words ("delayd", "postponned", "minuts") and misheard ones ("an our late",
-``homophones``) repaired before cues are matched.
+``homophones``) repaired before cues are matched, and clock times as plan hours where the
+text says when hour 0 is (``clock``).
 
 Task and robot names are matched with typo tolerance by linking; the words *around* them
 (delayed, postponed, minutes, tomorrow) are matched by exact regexes, so a foreman's typo
@@ -18,6 +19,7 @@ from functools import lru_cache
 
 from rapidfuzz.distance import OSA
 
+from sitetwin.nl.clock import plan_hours
 from sitetwin.nl.cues import cue_words
 from sitetwin.nl.homophones import sound_alikes
 from sitetwin.nl.lexicon import GENERIC, NOT_TYPOS, PHRASE_END, STOP
@@ -100,7 +102,7 @@ def repair(text: str, known: Iterable[str] = ()) -> Repaired:
     """``text`` (normalised) with misspelt cue words replaced; ``known`` words stay."""
     keep = frozenset(known) | _ENGLISH | NOT_TYPOS | GENERIC | PHRASE_END | STOP
     keep = keep | synonym_words()
-    edits = sound_alikes(text)
+    edits = [*sound_alikes(text), *plan_hours(text)]
     heard = {s for s, _, _ in edits}
     for m in _WORD_RE.finditer(text):
         if m.start() in heard:
