@@ -382,13 +382,13 @@ class _Reader:
         one of the cargo bots is out"): read from it to the next thing named."""
         view = views[i]
         c = view.clause
-        names = sorted([*view.tasks, *view.robots], key=lambda m: m.start)
+        names = sorted([m.start for m in view.tasks] + [r.start for r in view.robots])
         for r in view.robots:
             n = sum(isinstance(d, Draft) for d in self.out[before:])
             said = self._emitted[len(self._emitted) - n :]
             if any(a < r.end and r.start < b for a, b in said):
                 continue
-            end = min((m.start for m in names if m.start >= r.end), default=c.end)
+            end = min((s for s in names if s >= r.end), default=c.end)
             if _TOOL.search(self.text, c.start, r.start) or not fallback_cues(
                 self.text, r.end, end, [], [r]
             ):
