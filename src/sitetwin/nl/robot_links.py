@@ -26,6 +26,9 @@ _COUNT_BEFORE = re.compile(
 )
 
 
+_PUNCT = re.compile(r"[,;:]|\s-+\s")
+
+
 class RobotLinks(LinkIndex):
     """Finds the robots and robot types a stretch of text names."""
 
@@ -202,6 +205,8 @@ class RobotLinks(LinkIndex):
                 nxt = words[hi + 1][0]
                 if nxt.text in PHRASE_END or any(a <= nxt.start < b for a, b in taken):
                     break
+                if _PUNCT.search(text, words[hi][0].end, nxt.start):
+                    break  # "the painting robot works slow, the coating ...": another phrase
                 hi += 1
             region = words[lo : hi + 1]
             caps, cap_end = self._capabilities(region)

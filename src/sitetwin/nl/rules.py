@@ -163,6 +163,14 @@ _WORK = frozenset(
     )
 )
 """Words that make a mention name work, not material ("the window *task* is late")."""
+_WORK_KINDS = _SUBJECT_KINDS - {Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.CLOCK} | {
+    Kind.DEP_ADD,
+    Kind.DEP_REMOVE,
+    Kind.DEP_REMOVE_PAIR,
+    Kind.CONFLICT_ADD,
+    Kind.CONFLICT_REMOVE,
+}
+"""What is said of work, not of a robot's coming (a robot "here in 2 hours" is not late)."""
 _LATE_KINDS = frozenset({Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.EARLIEST})
 _ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK, Kind.ROBOT_TOTAL})
 _FAMILY = {
@@ -412,6 +420,12 @@ class _Reader:
         """
         c = view.clause
         cues = fallback_cues(self.text, c.start, c.end, view.tasks, view.robots)
+        if not cues and view.robots:  # "the inspection robot can't go b4 the windows are in"
+            robots, tasks = self._robots_as_tasks(view.robots, list(view.tasks))
+            cues = fallback_cues(self.text, c.start, c.end, tasks, robots)
+            if any(cue.kind not in _WORK_KINDS - _FAMILY.keys() for cue in cues):
+                return  # an order, not an amount ("the printer will be here in 2 hours")
+            view = _ClauseView(c, tasks, robots, [], False)
         if not cues:
             return
         mark = len(self.out)
@@ -552,12 +566,42 @@ class _Reader:
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
         tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
+        robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
+        if any(c.kind in _WORK_KINDS for c in cues) and not any(
+            c.kind in _ROBOT_KINDS for c in cues
+        ):
+            robots, tasks = self._robots_as_tasks(robots, tasks)
         body = clause.text
         asked = clause.question or bool(_INTERROGATIVE.match(body))
         supposed = not request and bool(_HYPOTHETICAL.search(body))
         skipped = (asked and not _POLITE.search(body)) or supposed
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         return _ClauseView(clause, tasks, robots, cues, skipped)
+
+    def _robots_as_tasks(
+        self, robots: list[RobotMention], tasks: list[TaskMention]
+    ) -> tuple[list[RobotMention], list[TaskMention]]:
+        """ "The inspection robot can't start before hour 3", "don't run the sprayer while
+        ...": a robot type that only one task needs, said of as work, is that task."""
+        kept: list[RobotMention] = []
+        for r in robots:
+            tid = self._only_task(r.robot_type) if r.robot is None and r.robot_type else None
+            if tid is None:
+                kept.append(r)
+                continue
+            conf = round(0.8 * (r.confidence or 1.0), 3)
+            tasks.append(TaskMention(r.start, r.end, (tid,), (tid,), conf))
+        return kept, sorted(tasks, key=lambda m: m.start)
+
+    def _only_task(self, rt: str) -> str | None:
+        """The one task robots of type ``rt`` can do on their own, if there is one."""
+        caps = self.project.robot_types[rt].capabilities
+        fits = [
+            tid
+            for tid, task in self.project.tasks.items()
+            if task.requires and all(caps.get(c, 0) >= n for c, n in task.requires.items())
+        ]
+        return fits[0] if len(fits) == 1 else None
 
     def _negated(self, cue: Cue, lo: int) -> bool:
         before = _TAKEN_BACK.sub(" ", self.text[lo : cue.start])  # "no sorry, 40 min late"
