@@ -23,6 +23,7 @@ from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
 from sitetwin.errors import SiteTwinError
+from sitetwin.fleet.vda5050.broker import tls_options
 from sitetwin.fleet.vda5050.cli import robot_emulator_cmd
 from sitetwin.nl.cli import nl_app
 from sitetwin.plan.check import check as check_plan
@@ -268,6 +269,16 @@ def serve_cmd(
     fleet_file: Annotated[
         Path | None, typer.Option(help="VDA 5050 fleet file: which vehicle each robot is.")
     ] = None,
+    ca_file: Annotated[
+        Path | None, typer.Option(help="VDA 5050 broker over TLS: the CA to trust (PEM).")
+    ] = None,
+    cert_file: Annotated[
+        Path | None, typer.Option(help="VDA 5050 broker: client certificate (PEM).")
+    ] = None,
+    key_file: Annotated[Path | None, typer.Option(help="Its private key (PEM).")] = None,
+    tls_insecure: Annotated[
+        bool, typer.Option(help="VDA 5050 broker: skip the TLS host name check.")
+    ] = False,
     epoch: Annotated[
         float | None,
         typer.Option(help="VDA 5050, new site: Unix time of site hour 0 (default: now)."),
@@ -295,6 +306,7 @@ def serve_cmd(
         seed=seed,
         scenario=scenario,
         broker=broker,
+        broker_tls=tls_options(ca_file, cert_file, key_file, tls_insecure),
         fleet_file=fleet_file,
         epoch=epoch,
         bim_model=bim_model,

@@ -60,9 +60,11 @@ def bus(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Broker]:
 
 
 def serve(db: str, broker: Broker, fleet: Path, epoch: float, port: int, log: Path) -> Any:
-    url = f"mqtt://sitetwin:{password('sitetwin')}@127.0.0.1:{broker.port}"
+    # the twin over TLS (the broker's mqtts listener, our test CA), the vehicles in plain
+    url = f"mqtts://sitetwin:{password('sitetwin')}@127.0.0.1:{broker.tls_port}"
     cmd = [sys.executable, "-c", "from sitetwin.cli import main; main()", "serve"]
     cmd += ["--project", "paper", "--site", SITE, "--fleet", "vda5050", "--broker", url]
+    cmd += ["--ca-file", str(broker.dir / "ca.crt")]
     cmd += ["--fleet-file", str(fleet), "--speed", f"{SPEED:g}", "--epoch", f"{epoch}"]
     cmd += ["--db", db, "--port", str(port), "--workers", "1", "--time-limit", "20"]
     with log.open("a") as out:
@@ -114,3 +116,4 @@ def test_case_study_over_vda5050(bus: Broker, tmp_path: Path, sqlite_url: str) -
     assert stored["epoch"] == epoch
     assert stored["order_namespace"].startswith(f"{SITE}.")
     assert password("sitetwin") not in saved
+    assert stored["broker"].startswith(f"mqtts://sitetwin@127.0.0.1:{bus.tls_port}?ca_file=")

@@ -113,6 +113,8 @@ def test_on_a_broker_given_by_url(tmp_path: Path) -> None:
         (["--vehicles", "0"], "--vehicles"),
         (["--broker", "http://127.0.0.1:1883"], "broker"),
         (["--broker", "mqtt://127.0.0.1:99999"], "bad port"),
+        (["--tls-insecure"], "need --broker mqtts://"),
+        (["--broker", "mqtt://127.0.0.1:1883", "--tls-insecure"], "need an mqtts:// URL"),
     ],
 )
 def test_bad_input_exits_2_and_names_it(tmp_path: Path, args: list[str], message: str) -> None:

@@ -42,6 +42,16 @@ BROKER_SCRIPT = ROOT / "scripts" / "test-broker.sh"
 NPM_DIR = Path(__file__).resolve().parent / "npm"
 
 
+def mosquitto_path() -> str:
+    """The mosquitto binary (the session's ``broker`` fixture installs it when missing)."""
+    import shutil
+
+    found = shutil.which("mosquitto") or "/usr/sbin/mosquitto"
+    if not Path(found).exists():
+        raise AssertionError("mosquitto is not installed: run scripts/bootstrap.sh as root")
+    return found
+
+
 def password(user: str) -> str:
     return f"{user}-secret"
 

@@ -18,6 +18,9 @@ def test_robot_emulator_is_a_sitetwin_command() -> None:
     assert result.exit_code == 0
     for option in ("--broker", "--fleet", "--speed", "--scenario", "--username", "--ca-file"):
         assert option in result.output
+    serve = CliRunner().invoke(app, ["serve", "--help"], terminal_width=200)
+    for option in ("--ca-file", "--cert-file", "--key-file", "--tls-insecure"):
+        assert option in serve.output
 
 
 def test_bad_input_exits_with_2_and_names_it(
@@ -44,6 +47,9 @@ def test_bad_input_exits_with_2_and_names_it(
         (["--robots", "R5-1"], "robots: robot 'R5-1' is not in the fleet file"),
         (["--broker", "http://x"], "broker: 'http://x' is not an mqtt://HOST:PORT"),
         (["--scenario", str(scenario)], "s.yaml:1: disruptions[0]"),
+        (["--ca-file", str(fleet)], "TLS options need an mqtts:// URL"),
+        (["--broker", "mqtts://h", "--ca-file", "nope.pem"], "ca_file 'nope.pem': no such file"),
+        (["--broker", "mqtts://h", "--key-file", str(fleet)], "needs its certificate"),
     ]
     for args, message in cases:
         assert emulator_main(["--fleet", str(fleet), *args]) == 2

@@ -8,7 +8,6 @@ HTTP requests until the run is over.
 from __future__ import annotations
 
 import asyncio
-import os
 import secrets
 import time
 from datetime import datetime
@@ -134,11 +133,7 @@ def _vda5050(
             f"site {config.id!r} has no log yet: give a project", field="project"
         )
     settings = VdaSettings(
-        broker=BrokerSettings.from_url(
-            f.broker,
-            username=os.environ.get("SITETWIN_MQTT_USERNAME"),
-            password=os.environ.get("SITETWIN_MQTT_PASSWORD"),
-        ),
+        broker=BrokerSettings.for_service(f.broker),  # the environment adds password, TLS
         fleet=load_fleet_file(f.fleet_file) if f.fleet_file else FleetFile(),
         speed=f.speed,
         epoch=f.epoch,

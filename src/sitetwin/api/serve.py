@@ -18,6 +18,7 @@ from sitetwin.api.runtime import Runtime
 from sitetwin.domain import load_project, paper_case_study
 from sitetwin.domain.models import Project
 from sitetwin.fleet.scenario import Scenario, load_scenario
+from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings, url_with_tls
 
 __all__ = ["SWITCH_INTERVAL_S", "Server", "load_site_project", "run_server", "site_config"]
 
@@ -39,6 +40,7 @@ def site_config(
     seed: int = 0,
     scenario: Path | None = None,
     broker: str | None = None,
+    broker_tls: TlsSettings | None = None,
     fleet_file: Path | None = None,
     epoch: float | None = None,
     bim_model: Path | None = None,
@@ -46,7 +48,13 @@ def site_config(
     duplicate_rate: float = 0.0,
     late_rate: float = 0.0,
 ) -> SiteConfig:
-    """A site's configuration from command-line values (files are read here)."""
+    """A site's configuration from command-line values (files are read here).
+
+    ``broker_tls`` goes into the broker URL's query (``url_with_tls``): the stored config keeps
+    it, and a site reopened from the registry connects the same way."""
+    if broker_tls is not None and broker:
+        broker = url_with_tls(broker, broker_tls)
+        BrokerSettings.from_url(broker)  # mqtt:// with TLS files is bad input, named now
     return SiteConfig.model_validate(
         {
             "id": site,

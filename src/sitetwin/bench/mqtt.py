@@ -40,10 +40,14 @@ def mqtt_cmd(
     rounds: Annotated[int, typer.Option(min=1, max=1000, help="Rounds of one task each.")] = 5,
     broker: Annotated[
         str | None,
-        typer.Option(help="mqtt://HOST:PORT of a broker to use (default: start a mosquitto)."),
+        typer.Option(help="mqtt[s]://HOST:PORT of a broker to use (default: start a mosquitto)."),
     ] = None,
     username: Annotated[str | None, typer.Option(envvar="SITETWIN_MQTT_USERNAME")] = None,
     password: Annotated[str | None, typer.Option(envvar="SITETWIN_MQTT_PASSWORD")] = None,
+    ca_file: Annotated[Path | None, typer.Option(help="--broker over TLS: CA (PEM).")] = None,
+    cert_file: Annotated[Path | None, typer.Option(help="Client certificate (PEM).")] = None,
+    key_file: Annotated[Path | None, typer.Option(help="Client key (PEM).")] = None,
+    tls_insecure: Annotated[bool, typer.Option(help="Skip the TLS host name check.")] = False,
     emulators: Annotated[
         int, typer.Option(min=1, max=16, help="Emulator processes the vehicles are split over.")
     ] = 1,
@@ -65,7 +69,7 @@ def mqtt_cmd(
     from sitetwin.bench.mqtt_report import measured, write_reports
     from sitetwin.bench.mqtt_run import MqttBenchConfig, run
     from sitetwin.errors import SiteTwinError
-    from sitetwin.fleet.vda5050.broker import BrokerSettings
+    from sitetwin.fleet.vda5050.broker import BrokerSettings, tls_options, url_with_tls
 
     err = Console(stderr=True, highlight=False)
 
@@ -74,7 +78,11 @@ def mqtt_cmd(
         raise typer.Exit(2)
 
     try:
+        tls = tls_options(ca_file, cert_file, key_file, tls_insecure)
+        if tls is not None and broker is None:
+            fail("--ca-file, --cert-file, --key-file and --tls-insecure need --broker mqtts://…")
         if broker is not None:
+            broker = url_with_tls(broker, tls)
             BrokerSettings.from_url(broker)  # a bad URL is bad input, named before anything runs
         config = MqttBenchConfig(
             vehicles=vehicles,

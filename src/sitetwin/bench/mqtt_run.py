@@ -36,7 +36,7 @@ from sitetwin.bench.mqtt_procs import BenchProcessError, Emulator, LocalBroker, 
 from sitetwin.bench.stats import percentile
 from sitetwin.fleet.adapter import RobotReport, TaskFailedReport, TaskFinishedReport, TaskOrder
 from sitetwin.fleet.vda5050.adapter import OrderAck, VdaAdapter
-from sitetwin.fleet.vda5050.broker import BrokerSettings
+from sitetwin.fleet.vda5050.broker import BrokerSettings, url_with_tls
 from sitetwin.fleet.vda5050.fleetfile import FleetFile
 from sitetwin.fleet.vda5050.settings import VdaSettings
 
@@ -347,7 +347,8 @@ def _emulators(
     robots: Sequence[str],
     epoch: float,
 ) -> list[Emulator]:
-    args = ["--broker", broker.url, "--fleet", str(fleet_path), "--speed", f"{config.speed:g}"]
+    url = url_with_tls(broker.url, broker.tls)  # TLS files as the URL's query
+    args = ["--broker", url, "--fleet", str(fleet_path), "--speed", f"{config.speed:g}"]
     args += ["--epoch", repr(epoch), "--state-every", f"{config.state_every_s:g}"]
     args += ["--noise", "0", "--log-level", "warning"]
     env: dict[str, str] = {}
@@ -355,8 +356,6 @@ def _emulators(
         args += ["--username", broker.username]
     if broker.password is not None:
         env["SITETWIN_MQTT_PASSWORD"] = broker.password.get_secret_value()
-    if broker.tls is not None:
-        raise BenchProcessError("the bench speaks plain MQTT only (mqtt://HOST:PORT)")
     k = config.emulators
     parts = [robots[i::k] for i in range(k) if robots[i::k]]
     return [Emulator([*args, "--robots", ",".join(p)], env) for p in parts]

@@ -2,9 +2,12 @@
 
 ``mqtt://HOST:PORT`` is plain TCP (default port 1883), ``mqtts://HOST:PORT`` is TLS (8883; the
 system's CAs unless ``ca_file`` is given). Credentials may be in the URL
-(``mqtt://user:secret@host``) or given apart; ``BrokerSettings.from_env`` reads
-``SITETWIN_MQTT_URL``, ``_USERNAME``, ``_PASSWORD``, ``_CA_FILE``, ``_CERT_FILE``, ``_KEY_FILE``
-and ``_TLS_INSECURE`` for services configured by their environment.
+(``mqtt://user:secret@host``) or given apart; so may the TLS files, as query parameters
+(``mqtts://host?ca_file=/etc/ca.pem&cert_file=…&key_file=…&tls_insecure=1``), so one URL says
+everything but the password — it is what a site's stored configuration keeps and what the
+bench hands its emulator processes. ``BrokerSettings.from_env`` reads ``SITETWIN_MQTT_URL``,
+``_USERNAME``, ``_PASSWORD``, ``_CA_FILE``, ``_CERT_FILE``, ``_KEY_FILE`` and ``_TLS_INSECURE``
+for services configured by their environment.
 """
 
 from __future__ import annotations
@@ -13,15 +16,18 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated
-from urllib.parse import unquote, urlsplit
+from urllib.parse import parse_qsl, unquote, urlencode, urlsplit, urlunsplit
 
-from pydantic import BaseModel, ConfigDict, Field, SecretStr
+from pydantic import BaseModel, ConfigDict, Field, SecretStr, model_validator
 
 from sitetwin.errors import InvalidValueError
 
-__all__ = ["BrokerSettings", "TlsSettings"]
+__all__ = ["BrokerSettings", "TlsSettings", "tls_options", "url_with_tls"]
 
 _PORTS = {"mqtt": 1883, "tcp": 1883, "mqtts": 8883, "ssl": 8883}
+_TLS_SCHEMES = ("mqtts", "ssl")
+_FILES = ("ca_file", "cert_file", "key_file")
+_TRUE, _FALSE = ("1", "true", "yes", "on"), ("0", "false", "no", "off", "")
 
 
 class TlsSettings(BaseModel):
@@ -35,7 +41,59 @@ class TlsSettings(BaseModel):
     """Client certificate (PEM) for brokers that authenticate clients by certificate."""
     key_file: Path | None = None
     insecure: bool = False
-    """Skip the host name check (self-signed test brokers only)."""
+    """Skip the host name check (the certificate is still checked against the CA)."""
+
+    @model_validator(mode="after")
+    def _files(self) -> TlsSettings:
+        if self.key_file is not None and self.cert_file is None:
+            raise InvalidValueError("a client key needs its certificate (cert_file)", field="tls")
+        for name in _FILES:
+            path = getattr(self, name)
+            if path is not None and not Path(path).is_file():
+                raise InvalidValueError(f"{name} {str(path)!r}: no such file", field=name)
+        return self
+
+    def query(self) -> dict[str, str]:
+        """These settings as URL query parameters (absolute paths)."""
+        out = {n: str(Path(getattr(self, n)).resolve()) for n in _FILES if getattr(self, n)}
+        return out | ({"tls_insecure": "1"} if self.insecure else {})
+
+
+def _tls_from_query(url: str, query: str) -> TlsSettings | None:
+    """TLS settings given as query parameters of a broker URL (None if there are none)."""
+    pairs = parse_qsl(query, keep_blank_values=True)
+    if not pairs:
+        return None
+    values: dict[str, object] = {}
+    for key, value in pairs:
+        if key in _FILES:
+            values[key] = value
+        elif key == "tls_insecure" and value.lower() in _TRUE + _FALSE:
+            values["insecure"] = value.lower() in _TRUE
+        else:
+            known = ", ".join((*_FILES, "tls_insecure"))
+            raise InvalidValueError(
+                f"{url!r}: unknown or bad query parameter {key}={value!r} (known: {known})",
+                field="broker",
+            )
+    return TlsSettings.model_validate(values)
+
+
+def tls_options(
+    ca_file: Path | None, cert_file: Path | None, key_file: Path | None, insecure: bool
+) -> TlsSettings | None:
+    """A command's ``--ca-file --cert-file --key-file --tls-insecure``; None when none given."""
+    if not (ca_file or cert_file or key_file or insecure):
+        return None
+    return TlsSettings(ca_file=ca_file, cert_file=cert_file, key_file=key_file, insecure=insecure)
+
+
+def url_with_tls(url: str, tls: TlsSettings | None) -> str:
+    """``url`` with ``tls`` as its query (replacing any there): one string for a broker."""
+    if tls is None:
+        return url
+    parts = urlsplit(url)
+    return urlunsplit(parts._replace(query=urlencode(tls.query())))
 
 
 class BrokerSettings(BaseModel):
@@ -73,7 +131,11 @@ class BrokerSettings(BaseModel):
             port = parts.port or _PORTS[scheme]
         except ValueError:
             raise InvalidValueError(f"{url!r} has a bad port", field="broker") from None
-        if scheme in ("mqtts", "ssl") and tls is None:
+        given = _tls_from_query(url, parts.query)
+        if (given is not None or tls is not None) and scheme not in _TLS_SCHEMES:
+            raise InvalidValueError(f"{url!r}: TLS options need an mqtts:// URL", field="broker")
+        tls = tls or given
+        if scheme in _TLS_SCHEMES and tls is None:
             tls = TlsSettings()
         user = username if username is not None else unquote(parts.username or "") or None
         secret = password if password is not None else unquote(parts.password or "") or None
@@ -104,7 +166,7 @@ class BrokerSettings(BaseModel):
                 ca_file=get("CA_FILE"),
                 cert_file=get("CERT_FILE"),
                 key_file=get("KEY_FILE"),
-                insecure=(get("TLS_INSECURE") or "").lower() in ("1", "true", "yes"),
+                insecure=(get("TLS_INSECURE") or "").lower() in _TRUE,
             )
         return cls.from_url(
             get("URL") or "mqtt://127.0.0.1:1883",
@@ -112,6 +174,16 @@ class BrokerSettings(BaseModel):
             password=get("PASSWORD"),
             tls=tls,
         )
+
+    @classmethod
+    def for_service(cls, url: str, env: Mapping[str, str] | None = None) -> BrokerSettings:
+        """``url`` completed by the environment (see ``from_env``): its username and password
+        win over the URL's, its TLS files apply when the URL names none."""
+        base = cls.from_env({**(os.environ if env is None else env), "SITETWIN_MQTT_URL": url})
+        given = cls.from_url(url)
+        if given.tls is not None and given.tls != TlsSettings():
+            base = base.model_copy(update={"tls": given.tls})
+        return base
 
     @property
     def url(self) -> str:

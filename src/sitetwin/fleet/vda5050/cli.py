@@ -13,7 +13,7 @@ from typing import Annotated
 import typer
 
 from sitetwin.errors import SiteTwinError
-from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
+from sitetwin.fleet.vda5050.broker import BrokerSettings, tls_options
 from sitetwin.fleet.vda5050.emulator.run import EmulatorOptions, run_emulator
 from sitetwin.fleet.vda5050.emulator.scenario import EmulatorScenario, load_emulator_scenario
 from sitetwin.fleet.vda5050.emulator.vehicle import EmulatedVehicle
@@ -62,11 +62,7 @@ def robot_emulator_cmd(
     logging.basicConfig(
         level=log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s"
     )
-    tls = None
-    if ca_file or cert_file or key_file or tls_insecure:
-        tls = TlsSettings(
-            ca_file=ca_file, cert_file=cert_file, key_file=key_file, insecure=tls_insecure
-        )
+    tls = tls_options(ca_file, cert_file, key_file, tls_insecure)
     options = EmulatorOptions(
         broker=BrokerSettings.from_url(broker, username=username, password=password, tls=tls),
         fleet=load_fleet_file(fleet),

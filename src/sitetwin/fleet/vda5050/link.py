@@ -40,24 +40,59 @@ MAX_INFLIGHT = 1000
 burst of orders to a large fleet back by a broker round trip per 20 messages."""
 
 
-class _ClosingSSLSocket(ssl.SSLSocket):
-    """Closes itself when the TLS handshake fails (paho would leave it open)."""
-
-    def do_handshake(self, block: bool = False) -> None:
-        try:
-            super().do_handshake(block)
-        except BaseException:
-            self.close()
-            raise
+_NAME_MISMATCH = (62, 64)
+"""OpenSSL's X509_V_ERR_HOSTNAME_MISMATCH and X509_V_ERR_IP_ADDRESS_MISMATCH."""
 
 
-def _tls_context(tls: TlsSettings) -> ssl.SSLContext:
-    ctx = ssl.create_default_context(cafile=str(tls.ca_file) if tls.ca_file else None)
-    if tls.cert_file is not None:
-        ctx.load_cert_chain(str(tls.cert_file), str(tls.key_file) if tls.key_file else None)
+def _tls_reason(e: BaseException) -> str:
+    """A failed TLS handshake in words a person can act on."""
+    if isinstance(e, ssl.SSLCertVerificationError):
+        why = str(e.verify_message or e.reason or e).rstrip(".")
+        if e.verify_code in _NAME_MISMATCH:
+            hint = "connect by a name the certificate holds, or skip the check (tls_insecure)"
+        else:
+            hint = "check ca_file: it must hold the CA that signed the broker's certificate"
+        return f"TLS: the broker's certificate is not trusted ({why}); {hint}"
+    if isinstance(e, ssl.SSLError):
+        if "CERTIFICATE_REQUIRED" in str(e.reason):
+            return "TLS: the broker wants a client certificate (cert_file, key_file)"
+        return f"TLS handshake failed ({e.reason or e})"
+    return f"TLS handshake failed ({e})"
+
+
+def _tls_context(tls: TlsSettings, on_error: Callable[[str], None]) -> ssl.SSLContext:
+    """The context for ``tls``; ``on_error`` hears why a handshake failed (paho only says
+    that the connection failed)."""
+    try:
+        ctx = ssl.create_default_context(cafile=str(tls.ca_file) if tls.ca_file else None)
+        if tls.cert_file is not None:
+            ctx.load_cert_chain(str(tls.cert_file), str(tls.key_file) if tls.key_file else None)
+    except (OSError, ssl.SSLError) as e:
+        raise BrokerError(f"cannot load the TLS files: {e}") from None
     if tls.insecure:
         ctx.check_hostname = False
-    ctx.sslsocket_class = _ClosingSSLSocket
+
+    class ClosingSSLSocket(ssl.SSLSocket):
+        """Closes itself when the TLS handshake fails (paho would leave it open)."""
+
+        def do_handshake(self, block: bool = False) -> None:
+            try:
+                super().do_handshake(block)
+            except BaseException as e:
+                on_error(_tls_reason(e))
+                self.close()
+                raise
+
+        def recv(self, buflen: int = 1024, flags: int = 0) -> bytes:
+            try:
+                return super().recv(buflen, flags)
+            except (ssl.SSLWantReadError, ssl.SSLWantWriteError):
+                raise
+            except ssl.SSLError as e:  # TLS 1.3: a refused client certificate comes after
+                on_error(_tls_reason(e))  # the handshake, with the broker's first bytes
+                raise
+
+    ctx.sslsocket_class = ClosingSSLSocket
     return ctx
 
 
@@ -112,6 +147,7 @@ class Link:
         self._started = False
         self._incoming: list[tuple[str, bytes]] = []
         self._incoming_lock = threading.Lock()
+        self._tls_error: str | None = None
         c = mqtt.Client(
             CallbackAPIVersion.VERSION2,
             client_id=self.client_id,
@@ -122,7 +158,7 @@ class Link:
             password = broker.password.get_secret_value() if broker.password else None
             c.username_pw_set(broker.username, password)
         if broker.tls is not None:
-            c.tls_set_context(_tls_context(broker.tls))
+            c.tls_set_context(_tls_context(broker.tls, self._tls_failed))
             if broker.tls.insecure:
                 c.tls_insecure_set(True)
         if will is not None:
@@ -220,6 +256,9 @@ class Link:
     def _paho_connect_fail(self, _client: mqtt.Client, _userdata: object) -> None:
         self._post(self._failed)
 
+    def _tls_failed(self, reason: str) -> None:
+        self._tls_error = reason  # read on the loop by ``_failed``, posted after this
+
     def _paho_disconnect(
         self,
         _client: mqtt.Client,
@@ -260,7 +299,10 @@ class Link:
         )
 
     def _failed(self) -> None:
-        self.last_error = "connection failed (nothing listening, network, or TLS handshake)"
+        tls, self._tls_error = self._tls_error, None
+        self.last_error = tls or "connection failed (nothing listening, network, or TLS handshake)"
+        if tls is not None:
+            self._refusal.set()  # retrying will not make the certificate trusted
 
     def _connected(self) -> None:
         self.connected = True
@@ -271,6 +313,8 @@ class Link:
             self._on_connect()
 
     def _disconnected(self, reason: str) -> None:
+        if self._tls_error is not None and not self.connected:
+            self._failed()  # refused by TLS after the handshake (no client certificate)
         was = self.connected
         self.connected = False
         self._up.clear()
