@@ -336,8 +336,10 @@ def test_last_will_marks_a_killed_vehicle_offline_and_goodbye_marks_offline(rig:
 
 SILENT = """
 disruptions:
-  - {at: 0.15, kind: robot_silent, robot: R2-1, mode: mute, for_hours: 0.3}
+  - {kind: robot_silent, robot: R2-1, mode: mute, after_work_hours: 0.02, for_hours: 0.3}
 """
+"""Silent 0.2 s after its work began (tied to the task: a fixed time after the emulator's start
+raced the order), for 3 s: past the 1 s silence timeout."""
 
 
 def test_a_vehicle_gone_silent_fails_its_task_and_is_cleaned_up_when_back(rig: Rig) -> None:

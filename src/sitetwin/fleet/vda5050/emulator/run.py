@@ -93,7 +93,10 @@ async def _disrupt(
         case TaskSlow(task=tid, factor=factor):
             for v in vehicles.values():
                 v.slow(tid, factor)
-        case RobotSilent(robot=rid, mode=mode, for_hours=hours):
+        case RobotSilent(robot=rid, mode=mode, for_hours=hours, after_work_hours=after):
+            if after is not None:
+                await vehicles[rid].working()
+                await asyncio.sleep(clock.real_seconds(after * 3600.0))
             await vehicles[rid].go_silent(mode)
             if hours is not None:
                 await asyncio.sleep(clock.real_seconds(hours * 3600.0))

@@ -100,6 +100,7 @@ class EmulatedVehicle:
         self._unpaused = asyncio.Event()
         self._unpaused.set()
         self._changed = asyncio.Event()
+        self._began_work = asyncio.Event()
         self._worker: asyncio.Task[None] | None = None
         self._ticker: asyncio.Task[None] | None = None
         self._link: Link | None = None
@@ -195,6 +196,13 @@ class EmulatedVehicle:
         """From now on ``task``'s remaining work takes ``factor`` times as long."""
         self._slow[task] = self._slow.get(task, 1.0) * factor
         self._changed.set()
+
+    async def working(self) -> None:
+        """Return once an action of an order is RUNNING (now, or when the next one starts)."""
+        self._began_work.clear()
+        if any(a["actionStatus"] == _RUNNING for a in self.actions.values()):
+            return
+        await self._began_work.wait()
 
     async def go_silent(self, mode: Literal["drop", "mute"]) -> None:
         """Stop talking: ``drop`` the connection (the broker sends the will) or ``mute``."""
@@ -589,6 +597,7 @@ class EmulatedVehicle:
         task = str(params["task"]) if "task" in params else None
         self._set_active(True)
         state["actionStatus"] = _RUNNING
+        self._began_work.set()
         self.publish_state()
         await self._elapse(seconds * self._noise(action["actionId"]), task)
         state["actionStatus"] = _FINISHED
