@@ -27,7 +27,9 @@ def _set(words: str) -> frozenset[str]:
 
 
 # Words that join the parts of one name ("installation of the window frame").
-GAP_WORDS = frozenset({"the", "a", "an", "of", "s", "this", "that", "our", "its", "their"})
+GAP_WORDS = frozenset(
+    {"the", "a", "an", "of", "s", "this", "that", "these", "those", "our", "its", "their"}
+)
 # Words that never identify a task on their own ("the task", "the construction site").
 GENERIC = frozenset(
     canon(w)

@@ -14,6 +14,7 @@ from sitetwin.nl.lexicon import (
 from sitetwin.nl.link_index import Group, LinkIndex, Word, words_of
 from sitetwin.nl.mentions import TaskMention
 from sitetwin.nl.numbers import NUMBER, parse_number, parse_ordinal
+from sitetwin.nl.text import canon
 
 __all__ = ["TaskLinks"]
 
@@ -63,7 +64,8 @@ class TaskLinks(LinkIndex):
                     continue
                 taken.append((m.start(), m.end()))
                 found.append(TaskMention(m.start(), m.end(), (tid,), (tid,), 1.0))
-        for chunk in self._chunks(text, start, end, taken):
+        sets = [m.span() for m in _SET.finditer(text, start, end)]
+        for chunk in self._chunks(text, start, end, taken, sets):
             mention = self._link_chunk(text, start, chunk)
             if mention is not None and mention.ambiguous and _predicate(chunk):
                 # "the window installation *moved* to hour 6": the verb is not in the name
@@ -75,14 +77,27 @@ class TaskLinks(LinkIndex):
         return self._settle(self._join(text, start, found))
 
     def _chunks(
-        self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]
+        self,
+        text: str,
+        start: int,
+        end: int,
+        masked: Sequence[tuple[int, int]],
+        sets: Sequence[tuple[int, int]] = (),
     ) -> list[list[Word]]:
+        """Runs of task words; a set said inside a name ("install of the 2nd set frames")
+        does not break it."""
         chunks: list[list[Word]] = []
         current: list[Word] = []
         gap_ok = False
         last_end = start
         for tok, word in self._words_in(text, start, end, masked):
-            between = text[last_end : tok.start]
+            if any(a <= tok.start < b for a, b in sets):
+                continue
+            between = "".join(
+                ch
+                for k, ch in enumerate(text[last_end : tok.start], start=last_end)
+                if not any(a <= k < b for a, b in sets)
+            )
             joined = current and gap_ok and re.fullmatch(r"[\s'-]*", between) is not None
             if word is not None and any(c in self._task_vocab for c in word.canons):
                 if not joined and current:
@@ -200,17 +215,25 @@ class TaskLinks(LinkIndex):
             return (g.key,), s
         return ((g.members[0],) if len(g.members) == 1 else ()), s
 
-    @staticmethod
-    def _set_copy(text: str, clause_start: int, e: int, g: Group) -> tuple[str, ...]:
+    def _names_next(self, text: str, pos: int) -> bool:
+        """The next word after ``pos`` is a task word."""
+        m = re.match(r"\s*([a-z]+)", text[pos:])
+        return m is not None and canon(m.group(1)) in self._task_vocab
+
+    def _set_copy(self, text: str, clause_start: int, e: int, g: Group) -> tuple[str, ...]:
         """ "The 2nd set frames", "frames for set 2", "applies to both sets": which copies."""
         stop = re.search(r"[.;\n]", text[e:])
         hi = e + (stop.start() if stop else len(text) - e)
         sets = list(_SET.finditer(text, clause_start, hi))
         if not sets:
             return ()
-        # the nearest after the mention, else the last before it
-        after = [m for m in sets if m.start() >= e]
-        m = after[0] if after else sets[-1]
+        # the nearest after the mention, else the last before it; a set said before another
+        # task's words is that task's ("window 45 mins longer, second set frame +1h")
+        after = [m for m in sets if m.start() >= e and not self._names_next(text, m.end())]
+        before = [m for m in sets if m.start() < e]
+        if not (after or before):
+            return ()
+        m = after[0] if after else before[-1]
         if m.group("all"):
             return tuple(g.members)
         word = m.group("o") or m.group("n") or ""
