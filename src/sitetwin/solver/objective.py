@@ -158,6 +158,10 @@ def new_solver(
         # With conflict cliques the stronger LP pays (paper conflict family, 120 instances:
         # 7% less CPU, slowest 0.79 -> 0.52 s CPU); without, it costs (+29% on easy ones).
         s.parameters.subsolvers.extend(["max_lp" if cliques else "default_lp", "pseudo_costs"])
+        # Probing in presolve finds nothing on these small models and costs ~10% of CPU
+        # (paper families: 3.18 -> 2.82 s CPU on 80 instances, 5.31 -> 4.79 s on the 12
+        # slowest conflict instances).
+        s.parameters.cp_model_probing_level = 0
         s.parameters.num_full_subsolvers = 2
     return s
 
