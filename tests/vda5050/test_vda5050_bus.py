@@ -229,6 +229,71 @@ def test_cancel_withdraws_the_order_and_the_vehicle_takes_the_next(rig: Rig) -> 
     rig.assert_valid_bus()
 
 
+def test_a_replan_updates_an_order_the_vehicle_holds_unstarted(rig: Rig) -> None:
+    """R2-1 gathers for T10 with R3-1, which never comes: the order waits at wait:T10. The
+    plan gives R2-1 T9 instead, then T9 alone: each is the next update of the same order
+    (no cancelOrder, no new orderId), and T9 gets done. Work taken away for good is still
+    cancelled, once the hold runs out."""
+    rig.emulator(robots=["R2-1"])
+    robots = ("R2-1", "R3-1")
+
+    def order(oid: str, team: tuple[str, ...] = robots) -> TaskOrder:
+        return TaskOrder(order_id=oid, task=oid[:2], robots=team, duration_hours=0.1)
+
+    async def held_at(adapter: VdaAdapter, node: str, update: int) -> None:
+        def there() -> bool:
+            s = adapter.vehicle_state("R2-1")
+            return s is not None and (s.last_node_id, s.order_update_id) == (node, update)
+
+        await settle(there, 10)
+
+    async def scenario() -> VdaAdapter:
+        adapter = VdaAdapter(rig.settings(hold_s=1.0))
+        got: list[RobotReport] = []
+        try:
+            await collect(adapter, _online({"R2-1"}), 10, got)
+            await adapter.dispatch(order("T1#1"))
+            await held_at(adapter, "wait:T1", 0)
+            await adapter.cancel("T1#1")
+            await adapter.dispatch(order("T9#1"))  # another task, the same team
+            await held_at(adapter, "wait:T9", 1)
+            await adapter.cancel("T9#1")
+            await adapter.dispatch(order("T9#2", ("R2-1",)))  # the same task, R2-1 alone
+            await collect(adapter, _kind("task_finished", "T9"), 15, got)
+            assert not [r for r in got if r.kind == "task_failed"]
+            await adapter.dispatch(order("T8#1"))
+            await held_at(adapter, "wait:T8", 0)
+            await adapter.cancel("T8#1")  # and nothing new for R2-1: cancelled after 1 s
+            await held_at(adapter, "wait:T8", 0)  # still there, with nothing left to do:
+            state = adapter.vehicle_state("R2-1")
+            await settle(lambda: adapter.vehicle_state("R2-1") is not state, 5)
+            await quiet(adapter, 1.5, got)
+            state = adapter.vehicle_state("R2-1")
+            assert state is not None and not state.busy_with_order()
+            return adapter
+        finally:
+            await adapter.close()
+
+    adapter = run(scenario())
+    assert adapter.stats.orders_continued == 2
+    orders = [(o["orderId"], o["orderUpdateId"]) for o in rig.observer.of(Topic.ORDER, "R2-1")]
+    assert orders == [("T1#1", 0), ("T1#1", 1), ("T1#1", 2), ("T1#1", 3), ("T8#1", 0)]
+    cancels = [
+        (m["timestamp"], a["actionType"])
+        for m in rig.observer.of(Topic.INSTANT_ACTIONS, "R2-1")
+        for a in m["actions"]
+        if a["actionType"] == "cancelOrder"
+    ]
+    assert len(cancels) == 1, "only the order nothing new came for was cancelled"
+    states = rig.observer.of(Topic.STATE, "R2-1")
+    assert not [e for m in states for e in m["errors"]], "the vehicle refused an update"
+    finished = {
+        a["actionId"] for m in states for a in m["actionStates"] if a["actionStatus"] == "FINISHED"
+    }
+    assert "T9#2:0:sitetwinTask" in finished and not any(a.startswith("T1#1:") for a in finished)
+    rig.assert_valid_bus()
+
+
 def test_a_new_adapter_follows_orders_already_running(rig: Rig) -> None:
     """After a restart the twin hands the running orders to a fresh adapter (``running=``):
     it does not send them again, and reports their end under the same key."""

@@ -338,3 +338,61 @@ def test_pause_resume_and_cancel_on_a_third_party_vehicle(bus: Broker, tmp_path:
     ]
     assert cancelled, "the virtual AGV did not cancel the order"
     assert observer.invalid == []
+
+
+@pytest.mark.usefixtures("npm_lib")
+def test_a_third_party_vehicle_takes_a_replan_as_an_update_of_the_order_it_holds(
+    bus: Broker, tmp_path: Path
+) -> None:
+    """The virtual AGV gathers for T4 with R1-2, which never comes; the replan gives T4 to it
+    alone: the same orderId, updates 1 (new horizon) and 2 (release), and it delivers."""
+    interface = new_interface()
+    types = {"R1": _fleet_types(paper_case_study(), True)["R1"]}
+    fleet = write_fleet(tmp_path / "fleet.yaml", interface, types)
+    observer = Observer(bus, interface)
+    observer.start()
+    speed = 360.0
+    agvs = start_virtual_agvs(bus, interface, "vda5050-lib", ["R1-1"], time_lapse=speed)
+    pair = TaskOrder(
+        order_id="T4#1", task="T4", robots=("R1-1", "R1-2"), duration_hours=0.1, material="M-T4"
+    )
+    alone = pair.model_copy(update={"order_id": "T4#2", "robots": ("R1-1",)})
+
+    async def go() -> VdaAdapter:
+        adapter = VdaAdapter(
+            VdaSettings(broker=bus.settings(), fleet=fleet, speed=speed, epoch=time.time())
+        )
+        try:
+            await adapter.connect()
+            await collect(adapter, lambda r: isinstance(r, RobotStateReport), 10)
+            await asyncio.sleep(0.3)  # its factsheet
+            await adapter.dispatch(pair)
+            deadline = time.monotonic() + 10
+            while (s := adapter.vehicle_state("R1-1")) is None or s.last_node_id != "wait:storage":
+                assert time.monotonic() < deadline, "R1-1 did not reach its staging node"
+                await asyncio.sleep(0.05)
+            await adapter.cancel("T4#1")
+            await adapter.dispatch(alone)
+            await collect(adapter, lambda r: isinstance(r, TaskFinishedReport), 15)
+            return adapter
+        finally:
+            await adapter.close()
+
+    try:
+        adapter = run(go())
+    finally:
+        agvs.stop()
+        observer.stop()
+    assert adapter.stats.orders_continued == 1 and adapter.stats.rejected == 0
+    orders = [(o["orderId"], o["orderUpdateId"]) for o in observer.of(Topic.ORDER, "R1-1")]
+    assert orders == [("T4#1", 0), ("T4#1", 1), ("T4#1", 2)]
+    cancels = [
+        a
+        for m in observer.of(Topic.INSTANT_ACTIONS, "R1-1")
+        for a in m["actions"]
+        if a["actionType"] == "cancelOrder"
+    ]
+    assert cancels == []
+    states = observer.of(Topic.STATE, "R1-1")
+    assert not [e for m in states for e in m["errors"]], "the virtual AGV refused an update"
+    assert observer.invalid == []

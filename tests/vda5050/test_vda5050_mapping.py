@@ -7,15 +7,19 @@ from typing import Any
 
 import pytest
 
-from sitetwin.domain import paper_case_study
-from sitetwin.errors import FileFormatError
+from sitetwin.domain import load_project, paper_case_study
+from sitetwin.domain.models import Project
+from sitetwin.errors import FileFormatError, InvalidValueError
 from sitetwin.fleet.adapter import RobotAdapter, TaskOrder
 from sitetwin.fleet.vda5050 import VdaSettings, make_adapter
 from sitetwin.fleet.vda5050.actions import WORK_ACTION, base_task, choose_rule, task_stops
 from sitetwin.fleet.vda5050.broker import BrokerSettings
+from sitetwin.fleet.vda5050.clock import SiteClock
+from sitetwin.fleet.vda5050.emulator.run import EmulatorOptions, make_vehicles
 from sitetwin.fleet.vda5050.fleetfile import PAPER_FLEET, FleetFile, load_fleet_file
-from sitetwin.fleet.vda5050.messages import ActionView, ErrorView, StateView
+from sitetwin.fleet.vda5050.messages import ActionView, ErrorView, Headers, StateView
 from sitetwin.fleet.vda5050.orders import StartNode, build_route, order_body
+from sitetwin.fleet.vda5050.schema import check_message
 from sitetwin.fleet.vda5050.team import Team
 from sitetwin.fleet.vda5050.topics import Topic, VehicleId, parse_topic, topic_name
 
@@ -97,6 +101,79 @@ def test_fleet_file_errors_name_the_field(tmp_path: Path, text: str, where: str)
     assert "fleet.yaml" in str(e.value)
 
 
+PROJECT = """\
+robot_types:
+  R1:
+    capabilities: {cargo: 1}
+    vda5050: {manufacturer: acme, serial_numbers: [AGV-7, AGV-8]}
+  R2:
+    capabilities: {grip: 1}
+    vda5050: {serial_numbers: [ARM-1]}
+tasks:
+  T1: {duration_hours: 1, requires: {cargo: 1}}
+fleet: {R1: 2, R2: 1}
+"""
+
+
+def _project(tmp: Path, text: str = PROJECT) -> Project:
+    (tmp / "project.yaml").write_text(text, encoding="utf-8")
+    return load_project(tmp / "project.yaml")
+
+
+def test_the_project_file_may_map_robot_types_to_vehicles_and_the_fleet_file_wins(
+    tmp_path: Path,
+) -> None:
+    project = _project(tmp_path)
+    alone = FleetFile(manufacturer="site").for_project(project)
+    assert [v.id for v in alone.vehicles(project)] == [
+        VehicleId("acme", "AGV-7"),
+        VehicleId("acme", "AGV-8"),
+        VehicleId("site", "ARM-1"),
+    ]
+    fleet = FleetFile.model_validate(
+        {"types": {"R1": {"serial_numbers": ["X-1"]}, "R2": {"manufacturer": "arms"}}}
+    )
+    both = fleet.for_project(project)
+    assert [both.vehicle_id(r) for r in ("R1-1", "R1-2", "R2-1")] == [
+        VehicleId("acme", "X-1"),  # the fleet file's serials, the project's manufacturer
+        VehicleId("acme", "R1-2"),
+        VehicleId("arms", "ARM-1"),
+    ]
+    assert FleetFile().for_project(None) == FleetFile()
+    adapter = make_adapter(VdaSettings(fleet=fleet), project=project)
+    assert adapter.fleet.vehicle_id("R2-1") == VehicleId("arms", "ARM-1")
+    emulated = make_vehicles(
+        EmulatorOptions(broker=BrokerSettings(), fleet=fleet, project=project), SiteClock(1.0)
+    )
+    assert [(v.config.robot, v.config.id) for v in emulated] == [
+        (r, both.vehicle_id(r)) for r in ("R1-1", "R1-2", "R2-1")
+    ]
+    clash = FleetFile.model_validate({"types": {"R2": {"serial_numbers": ["AGV-7"]}}})
+    with pytest.raises(
+        InvalidValueError, match="together: robots R2-1 and R1-1 are both vehicle sitetwin/AGV-7"
+    ):
+        clash.for_project(_project(tmp_path, PROJECT.replace("manufacturer: acme, ", "")))
+
+
+@pytest.mark.parametrize(
+    ("entry", "line", "words"),
+    [
+        ("{serial_numbers: [a/b]}", 4, "'a/b' may only use"),
+        ("{manufacturer: 'a b'}", 4, "manufacturer 'a b' may only use"),
+        ("{serial_numbers: [A, A]}", 4, "serial numbers repeat"),
+        ("{serial: [A]}", 4, "unknown field"),
+    ],
+)
+def test_bad_vehicle_identities_in_a_project_file_name_file_and_line(
+    tmp_path: Path, entry: str, line: int, words: str
+) -> None:
+    text = PROJECT.replace("{manufacturer: acme, serial_numbers: [AGV-7, AGV-8]}", entry)
+    with pytest.raises(FileFormatError) as e:
+        _project(tmp_path, text)
+    assert f"project.yaml:{line}:" in str(e.value) and words in str(e.value)
+    assert "robot_types.R1.vda5050" in str(e.value)
+
+
 def test_actions_follow_the_rules_and_the_vehicles_factsheet(tmp_path: Path) -> None:
     fleet = _fleet(tmp_path)
     rules = fleet.type_spec("R1").actions
@@ -148,6 +225,46 @@ def test_route_gathers_at_a_staging_node_and_releases_the_work() -> None:
     assert release["orderUpdateId"] == 1 and all(e["released"] for e in release["edges"])
     assert route.nodes[1]["nodePosition"]["x"] == route.nodes[2]["nodePosition"]["x"]
     assert route.work_actions == ("T1#1:0:pick", "T1#1:1:drop")
+
+
+def test_new_work_continues_a_held_order_as_its_next_update() -> None:
+    """VDA 5050 2.x: an update keeps the orderId, raises orderUpdateId by one and starts at
+    the last released node (its id and sequenceId); the new work is the new horizon."""
+    fleet = FleetFile()
+    order = TaskOrder(order_id="T9#1", task="T9", robots=("R2-1",), duration_hours=0.5)
+    t8 = order.model_copy(update={"order_id": "T8#1", "task": "T8"})
+    first = build_route("T8#1", StartNode("dock"), task_stops(t8, "R2-1", "T8#1", []), fleet)
+    held = first.held()
+    assert (held.order_id, held.update, held.node["nodeId"]) == ("T8#1", 0, "wait:T8")
+    moved = build_route(
+        "T9#1", StartNode("x"), task_stops(order, "R2-1", "T9#1", []), fleet, held=held
+    )
+    gather, release = order_body(moved, 1), order_body(moved, 2)
+    assert (gather["orderId"], moved.first_update, moved.release_update) == ("T8#1", 1, 2)
+    assert [(n["nodeId"], n["sequenceId"], n["released"]) for n in gather["nodes"]] == [
+        ("wait:T8", 2, True),
+        ("wait:T9", 4, True),
+        ("T9", 6, False),
+    ]
+    assert [(e["edgeId"], e["sequenceId"], e["released"]) for e in gather["edges"]] == [
+        ("wait:T8->wait:T9", 3, True),
+        ("wait:T9->T9", 5, False),
+    ]
+    assert [(n["nodeId"], n["sequenceId"]) for n in release["nodes"]] == [("wait:T9", 4), ("T9", 6)]
+    assert [e["sequenceId"] for e in release["edges"]] == [5]
+    assert moved.work_actions == ("T9#1:0:sitetwinTask",)  # ids of the new task's order
+    again = TaskOrder(order_id="T9#2", task="T9", robots=("R2-1",), duration_hours=0.5)
+    same = build_route(
+        "T9#2", StartNode("x"), task_stops(again, "R2-1", "T9#2", []), fleet, held=moved.held()
+    )
+    assert same.first_update == 2 and same.staging_seq == 4  # the same place: no new node
+    body = order_body(same, 2)
+    assert [(n["nodeId"], n["sequenceId"]) for n in body["nodes"]] == [("wait:T9", 4), ("T9", 6)]
+    for update, b in [(1, gather), (2, release), (2, body), (3, order_body(same, 3))]:
+        check_message(Topic.ORDER, Headers().wrap(VehicleId("m", "s"), Topic.ORDER, "2.0.0", b))
+        assert b["orderUpdateId"] == update
+    with pytest.raises(ValueError, match="no order update 0"):
+        order_body(same, 0)
 
 
 def _view(**changes: Any) -> StateView:

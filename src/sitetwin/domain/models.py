@@ -6,6 +6,7 @@ A ``Project`` is immutable and always valid: constructing one runs every check i
 
 from __future__ import annotations
 
+import re
 from functools import cached_property
 from typing import Annotated, Any
 
@@ -30,6 +31,35 @@ class _Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
 
+_SERIAL = re.compile(r"^[A-Za-z0-9_.:-]+$")
+"""What VDA 5050 allows in a serial number (and so in a manufacturer: one MQTT topic level)."""
+
+
+class VehicleIdentity(_Frozen):
+    """Which VDA 5050 vehicles a type's robots are: ``R2-k`` is ``serial_numbers[k-1]`` of
+    ``manufacturer``. Optional; a fleet file (``sitetwin.fleet.vda5050``) overrides it."""
+
+    manufacturer: str | None = None
+    serial_numbers: list[str] = []
+
+    @field_validator("manufacturer")
+    @classmethod
+    def _manufacturer(cls, value: str | None) -> str | None:
+        if value is not None and not _SERIAL.match(value):
+            raise ValueError(f"manufacturer {value!r} may only use A-Z a-z 0-9 _ . : -")
+        return value
+
+    @field_validator("serial_numbers")
+    @classmethod
+    def _serials(cls, value: list[str]) -> list[str]:
+        for s in value:
+            if not _SERIAL.match(s):
+                raise ValueError(f"serial number {s!r} may only use A-Z a-z 0-9 _ . : -")
+        if len(set(value)) != len(value):
+            raise ValueError("serial numbers repeat")
+        return value
+
+
 class RobotType(_Frozen):
     """A kind of robot; robots of one type are interchangeable."""
 
@@ -38,6 +68,8 @@ class RobotType(_Frozen):
     capabilities: Amounts
     count: Annotated[int, Field(ge=0)] | None = None
     aliases: list[str] = []
+    vda5050: VehicleIdentity | None = None
+    """Its robots as VDA 5050 vehicles (for ``sitetwin serve --fleet vda5050``)."""
 
     _as_map = field_validator("capabilities", mode="before")(_capability_map)
 

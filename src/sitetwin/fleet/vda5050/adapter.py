@@ -1,7 +1,11 @@
 """``VdaAdapter``: the twin's ``RobotAdapter`` for vehicles that speak VDA 5050 2.x over MQTT.
 
 Out: each ``TaskOrder`` becomes one VDA 5050 order per team member (``orders`` explains the
-gather/release updates that make a team start together); ``cancel`` is a ``cancelOrder``,
+gather/release updates that make a team start together); ``cancel`` is a ``cancelOrder``, except
+for a member that holds the order unstarted (gathered, work not released): the adapter *holds*
+that order for ``hold_s``, and new work for the vehicle in that time (a replan gives the task
+to it again, or another one) goes out as the held order's next update (``orders.Held``) — no
+cancel, no stop; a hold that runs out is cancelled then. Otherwise
 ``pause``/``resume`` are ``startPause``/``stopPause`` instant actions. An order goes to a vehicle
 once it has reported a state with no order under way (its first node is where it stands); until
 the vehicle's state shows an update it is resent — after ``resend_after_s``, when we reconnect
@@ -65,7 +69,7 @@ from sitetwin.fleet.vda5050.messages import (
     instant_actions_body,
     parse_state,
 )
-from sitetwin.fleet.vda5050.orders import StartNode, build_route, order_body
+from sitetwin.fleet.vda5050.orders import Held, StartNode, build_route, order_body
 from sitetwin.fleet.vda5050.schema import check_message, message_errors, prepare
 from sitetwin.fleet.vda5050.settings import VdaSettings
 from sitetwin.fleet.vda5050.team import Member, Team, TeamEvent
@@ -92,6 +96,8 @@ class AdapterStats:
     orders_acked: int = 0
     """Order updates a state of their vehicle confirmed (orderId and orderUpdateId)."""
     instant_actions_sent: int = 0
+    orders_continued: int = 0
+    """New work sent as the next update of an order a vehicle held (instead of a cancel)."""
     reconnects: int = 0
     reasons: deque[str] = field(default_factory=lambda: deque(maxlen=50))
 
@@ -139,6 +145,9 @@ class _Vehicle:
     lost_why: str = ""
     report_due: bool = False
     """A position/battery change held back by ``robot_report_interval_s``."""
+    held: Held | None = None
+    """An order of a withdrawn task it holds unstarted, kept for new work until ``held_until``."""
+    held_until: float = 0.0
     seen: deque[tuple[Topic, int, str]] = field(default_factory=lambda: deque(maxlen=64))
 
 
@@ -154,7 +163,7 @@ class VdaAdapter:
         running: Iterable[TaskOrder] = (),
     ) -> None:
         self.settings = settings
-        self.fleet = settings.fleet
+        self.fleet = settings.fleet.for_project(project)  # the project's identities too
         self.clock = SiteClock(settings.speed, settings.epoch)
         self.stats = AdapterStats()
         self._vehicles: dict[str, _Vehicle] = {}
@@ -203,7 +212,17 @@ class VdaAdapter:
             v = self._vehicle(m.robot)
             if v.team == order_id:
                 v.team = None
-            if m.route is not None:
+            if m.route is None:
+                pass
+            elif (
+                self.settings.hold_s > 0
+                and not team.released
+                and m.acked >= m.route.first_update
+                and v.online
+            ):
+                v.held = m.route.held()  # new work for it soon continues this order
+                v.held_until = time.monotonic() + self.settings.hold_s
+            else:
                 self._cancel_on(v)
             self._report_robot(v)
 
@@ -433,12 +452,19 @@ class VdaAdapter:
         for m in team.members.values():
             v = self._vehicle(m.robot)
             s = v.state
-            if m.route is not None or not v.online or s is None or s.busy_with_order():
+            if m.route is not None or not v.online or s is None:
                 continue
+            held = v.held if v.held is not None and s.order_id == v.held.order_id else None
+            if held is None and s.busy_with_order():
+                continue
+            v.held = None
             stops = task_stops(team.order, m.robot, team.vda_order_id, v.rules, v.supported)
             start = StartNode(s.last_node_id or f"start:{v.robot}", s.x, s.y, s.map_id)
-            m.route = build_route(team.vda_order_id, start, stops, self.fleet)
-            self._send_order(v, m, 0)
+            m.route = build_route(team.vda_order_id, start, stops, self.fleet, held=held)
+            if held is not None:
+                self._by_vda[held.order_id] = team.order.order_id
+                self.stats.orders_continued += 1
+            self._send_order(v, m, m.route.first_update)
 
     def _resend(self, v: _Vehicle | None = None, *, due_only: bool) -> None:
         """Send again each order update not yet confirmed (of one vehicle, or all)."""
@@ -553,6 +579,7 @@ class VdaAdapter:
         if v.online is False:
             return
         v.online = False
+        v.held = None  # if it comes back with the order, ``_clean_up`` cancels it
         log.warning("vda5050: robot %s is %s", v.robot, why)
         team = self._teams.get(v.team) if v.team else None
         if team is not None:
@@ -621,7 +648,7 @@ class VdaAdapter:
                 continue  # tracked after a restart: we did not send it
             self.stats.orders_acked += 1
             if self.on_order_ack is not None:
-                ack = OrderAck(v.robot, team.vda_order_id, update, sent, now, stamped)
+                ack = OrderAck(v.robot, team.order_of(m), update, sent, now, stamped)
                 self.on_order_ack(ack)
 
     def _clean_up(self, v: _Vehicle, s: StateView) -> None:
@@ -630,6 +657,8 @@ class VdaAdapter:
         team = self._teams.get(oid) if oid else None
         if team is None or team.ended in (None, "finished") or not s.busy_with_order():
             return
+        if v.held is not None and v.held.order_id == s.order_id:
+            return  # held for new work (until ``held_until``)
         if time.monotonic() - v.cleanup_at >= self.settings.resend_after_s and v.online:
             self._cancel_on(v)
 
@@ -647,7 +676,8 @@ class VdaAdapter:
         oid = order.order_id
         if e.kind == "release":
             for m in team.members.values():
-                self._send_order(self._vehicle(m.robot), m, 1)
+                assert m.route is not None  # every member is ready
+                self._send_order(self._vehicle(m.robot), m, m.route.release_update)
             return
         if e.kind == "started":
             self._emit(
@@ -743,6 +773,10 @@ class VdaAdapter:
         now = time.monotonic()
         timeout = self.settings.silence_timeout_s
         for v in self._vehicles.values():
+            if v.held is not None and now >= v.held_until:
+                v.held = None  # no new work came: withdraw the order after all
+                if v.state is not None:
+                    self._clean_up(v, v.state)
             if v.lost_at is not None and now - v.lost_at >= self.settings.offline_grace_s:
                 self._lose(v, v.lost_why)
             elif v.online and now - v.last_heard > timeout:

@@ -12,6 +12,7 @@ from typing import Annotated
 
 import typer
 
+from sitetwin.domain import load_project, paper_case_study
 from sitetwin.errors import SiteTwinError
 from sitetwin.fleet.vda5050.broker import BrokerSettings, tls_options
 from sitetwin.fleet.vda5050.emulator.run import EmulatorOptions, run_emulator
@@ -37,6 +38,10 @@ def robot_emulator_cmd(
     ] = None,
     scenario: Annotated[
         Path | None, typer.Option(help="Disruptions (YAML): breakdown, repair, slow, silent.")
+    ] = None,
+    project: Annotated[
+        str | None,
+        typer.Option(help="Project file (or 'paper'): its robots and their VDA 5050 identities."),
     ] = None,
     username: Annotated[str | None, typer.Option(envvar="SITETWIN_MQTT_USERNAME")] = None,
     password: Annotated[str | None, typer.Option(envvar="SITETWIN_MQTT_PASSWORD")] = None,
@@ -66,6 +71,9 @@ def robot_emulator_cmd(
     options = EmulatorOptions(
         broker=BrokerSettings.from_url(broker, username=username, password=password, tls=tls),
         fleet=load_fleet_file(fleet),
+        project=(paper_case_study() if project == "paper" else load_project(project))
+        if project
+        else None,
         speed=speed,
         epoch=epoch,
         robots=tuple(r.strip() for r in robots.split(",") if r.strip()) if robots else None,

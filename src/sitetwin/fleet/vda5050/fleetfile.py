@@ -23,6 +23,10 @@
 
 Robot ``R2-3`` is the third of type ``R2``; robots of types the file does not list are
 vehicles of the default manufacturer with their robot id as serial number.
+
+The project file may say the same per robot type (``robot_types: {R1: {vda5050:
+{manufacturer: …, serial_numbers: […]}}}``); ``FleetFile.for_project`` takes those in, and
+what the fleet file gives for a type (its manufacturer, its serial numbers) wins.
 """
 
 from __future__ import annotations
@@ -32,7 +36,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from sitetwin.domain.io import read_document, validate_document
 from sitetwin.domain.models import Project, robot_id
@@ -202,6 +213,30 @@ class FleetFile(_Frozen):
                 raise ValueError(f"robots {seen[v.id]} and {v.robot} are both vehicle {v.id}")
             seen[v.id] = v.robot
         return self
+
+    def for_project(self, project: Project | None) -> FleetFile:
+        """This file with the project's vehicle identities where it names none (see above)."""
+        if project is None:
+            return self
+        types = dict(self.types)
+        for name, rt in project.robot_types.items():
+            ident = rt.vda5050
+            if ident is None:
+                continue
+            spec = types.get(name) or VehicleType()
+            types[name] = spec.model_copy(
+                update={
+                    "manufacturer": spec.manufacturer or ident.manufacturer,
+                    "serial_numbers": spec.serial_numbers or list(ident.serial_numbers),
+                }
+            )
+        try:
+            return FleetFile.model_validate({**self.model_dump(), "types": types})
+        except ValidationError as e:  # the two files together name one vehicle twice
+            first = str(e.errors()[0]["msg"]).removeprefix("Value error, ")
+            raise InvalidValueError(
+                f"project and fleet file together: {first}", field="vda5050"
+            ) from None
 
     # -- lookups -------------------------------------------------------------------------------
 

@@ -35,6 +35,10 @@ class VdaSettings(BaseModel):
     """Real seconds a vehicle whose connection broke (last will) or that said OFFLINE may
     take to come back before it counts as offline. A broker restart sends every vehicle's will
     and reconnects them within seconds; that must not fail the work under way."""
+    hold_s: Annotated[float, Field(ge=0)] = 300.0
+    """Real seconds a vehicle keeps an unstarted order of a withdrawn task, so that new work
+    for it (a replan) continues that order as its next update instead of a cancel and a new
+    order; then it is cancelled. 0 cancels at once."""
     resend_after_s: Annotated[float, Field(gt=0)] = 5.0
     """Real seconds after which an order the vehicle has not confirmed is sent again."""
     robot_report_interval_s: Annotated[float, Field(ge=0)] = 1.0

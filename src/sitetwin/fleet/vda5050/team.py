@@ -22,7 +22,7 @@ from typing import Literal
 
 from sitetwin.fleet.adapter import TaskOrder
 from sitetwin.fleet.vda5050.messages import BUSY, StateView
-from sitetwin.fleet.vda5050.orders import STAGING_SEQUENCE, Route
+from sitetwin.fleet.vda5050.orders import Route
 
 __all__ = ["Member", "Team", "TeamEvent"]
 
@@ -96,6 +96,17 @@ class Team:
         if m is not None and self.active and self.started and m.failure is None:
             m.failure, m.failed_at = reason, at_unix
 
+    def order_of(self, m: Member) -> str:
+        """The orderId a member's work goes under (a held order's, if it continues one)."""
+        return m.route.order_id if m.route is not None else self.vda_order_id
+
+    def _ours(self, m: Member, view: StateView) -> bool:
+        if view.order_id == self.order_of(m):
+            return True
+        # taken over after a restart: its order may be a held one, carrying our work's actions
+        prefix = self.vda_order_id + ":"
+        return m.tracked and any(a.startswith(prefix) for a in view.actions)
+
     def observe(self, robot: str, view: StateView) -> None:
         """Take in a member's state."""
         m = self.members.get(robot)
@@ -103,27 +114,31 @@ class Team:
             return
         self.last_at = max(self.last_at, view.at_unix)
         for e in view.errors:
-            if e.ref("orderId") == self.vda_order_id and e.ref("topic") in (None, "order"):
+            if e.ref("orderId") == self.order_of(m) and e.ref("topic") in (None, "order"):
                 update = e.ref("orderUpdateId")
                 if update is None or update == str(m.sent):
                     m.failure = f"{robot} rejected the order: {e.description or e.type}"
                     m.failed_at = view.at_unix
                     return
-        if view.order_id != self.vda_order_id:
+        if not self._ours(m, view):
             return
         m.acked = max(m.acked, view.order_update_id)
         if not self.released:
             m.ready = (
                 m.route is not None
+                and m.acked >= m.route.first_update
                 and view.last_node_id == m.route.staging
-                and view.last_node_seq == STAGING_SEQUENCE
+                and view.last_node_seq == m.route.staging_seq
                 and not view.base_left
             )
             return
-        if m.acked < 1:
+        if m.route is not None and m.acked < m.route.release_update:
             return
         if m.tracked or m.route is None:
-            actions = [a for a in view.actions.values() if not a.id.startswith("ia-")]
+            prefix = self.vda_order_id + ":"
+            actions = [a for a in view.actions.values() if a.id.startswith(prefix)] or [
+                a for a in view.actions.values() if not a.id.startswith("ia-")
+            ]
         else:
             actions = [view.actions[i] for i in m.route.work_actions if i in view.actions]
             if len(actions) < len(m.route.work_actions):

@@ -9,6 +9,7 @@ import signal
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from sitetwin.domain.models import Project
 from sitetwin.errors import UnknownIdError
 from sitetwin.fleet.scenario import RobotBreakdown, RobotRepair, TaskSlow
 from sitetwin.fleet.vda5050.broker import BrokerSettings
@@ -42,12 +43,14 @@ class EmulatorOptions:
     duration_s: float | None = None
     """Stop after this many real seconds (None: until SIGINT/SIGTERM)."""
     connect_timeout_s: float = 30.0
+    project: Project | None = None
+    """Run the project's robots, with its VDA 5050 identities (``FleetFile.for_project``)."""
 
 
 def make_vehicles(options: EmulatorOptions, clock: SiteClock) -> list[EmulatedVehicle]:
     """The vehicles to run, docked 2 m apart along y = 0 (as the simulated fleet docks them)."""
-    fleet = options.fleet
-    every = fleet.vehicles()
+    fleet = options.fleet.for_project(options.project)
+    every = fleet.vehicles(options.project)
     if options.robots is None:
         chosen = [v for v in every if v.emulated]
     else:
