@@ -54,7 +54,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
     ),
     Spec(DEP, pattern(r"\bafter\b"), weak=True),
     # "hold the plastering until the bricks are laid" (an order: needs a directive)
-    Spec(DEP, pattern(r"\b(?:until|till|til)\b"), weak=True),
+    Spec(DEP, pattern(r"\b(?:until|till|til)\b(?!\s+further\s+notice)"), weak=True),
     Spec(DEP, pattern(r"\b(?:before|prior\s+to|ahead\s+of)\b"), pred_first=True, weak=True),
     Spec(
         DEP,

@@ -304,7 +304,10 @@ def _duration_cues(
         return [Cue(Kind.SHIFT, s, e, d.hours)]
 
     def near(name: str) -> bool:  # "45 mins longer", "an extra 15 minutes", not "extra panels"
-        return any(s - 14 <= t.start and t.end <= e + 12 for t in words.get(name, []))
+        return any(
+            s - 14 <= t.start < s or (t.end <= e + 12 and text[e : t.start].isspace())
+            for t in words.get(name, [])
+        )
 
     if near("more") or d.extra:
         return [Cue(Kind.DURATION_DELTA, s, e, d.hours)]

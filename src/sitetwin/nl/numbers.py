@@ -101,6 +101,8 @@ _DURATION_NAMED = (
     rf"|(?P<a2>{_N})[\s-]+{_X}?{_H}[\s-]+and[\s-]+(?:an?[\s-]+)?(?P<f2>half|quarter)"
     rf"|(?P<a3>{_N})\s*-?\s*{_X}?{_H}\s*,?\s*(?:and\s+)?(?P<m3>{NUMBER})\s*-?\s*{_M}"
     r"|(?P<a4>\d+)h(?P<m4>\d\d)"
+    rf"|(?P<a9>{_N})\s*-?\s*{_H}\s+(?P<m9>[1-5]\d)(?=\s*(?:$|[,.;!)]|and\b|because\b|bc\b))"
+    r"|(?P<full>(?:a\s+)?full\s+hour)"
     r"|(?P<half>half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?hour|half\s+of\s+an\s+hour)"
     r"|(?P<tq>three[\s-]quarters?\s+of\s+an\s+hour)"
     r"|(?P<ah>another\s+hour)"
@@ -253,6 +255,11 @@ def parse_duration(text: str) -> Duration | None:
         hours = None if a is None or mins is None else a + mins / 60
     elif g["a4"] is not None:
         hours = int(g["a4"]) + int(g["m4"]) / 60
+    elif g["a9"] is not None:  # "2 hours 45": the minutes go without saying
+        a = parse_number(g["a9"])
+        hours = None if a is None else a + int(g["m9"]) / 60
+    elif g["full"] is not None:
+        hours = 1.0
     elif g["half"] is not None:
         hours = 0.5
     elif g["tq"] is not None:

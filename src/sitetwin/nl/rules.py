@@ -47,7 +47,7 @@ from sitetwin.nl.numbers import (
 )
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
-from sitetwin.nl.text import canon, normalise, tokenize
+from sitetwin.nl.text import canon, normalise, stem, tokenize
 
 __all__ = ["interpret_rules"]
 
@@ -171,6 +171,7 @@ _WORK_KINDS = _SUBJECT_KINDS - {Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.CLOCK} | {
     Kind.CONFLICT_REMOVE,
 }
 """What is said of work, not of a robot's coming (a robot "here in 2 hours" is not late)."""
+_VAGUE_THING = re.compile(r"\b(?:stuff|things|bits|gear|kit)\b")
 _LATE_KINDS = frozenset({Kind.SHIFT, Kind.SHIFT_VAGUE, Kind.EARLIEST})
 _ROBOT_KINDS = frozenset({Kind.ROBOT_DOWN, Kind.ROBOT_ADDED, Kind.ROBOT_BACK, Kind.ROBOT_TOTAL})
 _FAMILY = {
@@ -717,7 +718,12 @@ class _Reader:
     def _names_work(self, m: TaskMention) -> bool:
         """ "The ductwork", "the paint job", "the conduit crew": the work, not the thing."""
         toks = tokenize(self.text, m.start, min(len(self.text), m.end + 8))
-        return any(canon(t.text) in _WORK or t.text.endswith("work") for t in toks)
+        if any(canon(t.text) in _WORK or t.text.endswith("work") for t in toks):
+            return True
+        return any(  # "the glazing", "the cabling": a trade's word for its work
+            t.text.endswith("ing") and canon(t.text) != stem(t.text)
+            for t in tokenize(self.text, m.start, m.end)
+        )
 
     def _material(self, m: TaskMention) -> TaskMention:
         """ "The window frames are late": a thing, not work, is late, so its delivery is.
@@ -732,10 +738,10 @@ class _Reader:
             return m
         if m.words & self._verb_canons or said & _WORK:  # "the conduit *guys* are late"
             return _undecided(m) if m.default else m
-        if m.default and any(
-            t.text.endswith(("ing", "work")) for t in tokenize(self.text, m.start, m.end)
-        ):
+        if m.default and self._names_work(m):
             return m  # "the glazing", "the ductwork": a word for the work itself
+        if _VAGUE_THING.search(self.text, m.start, min(len(self.text), m.end + 7)):
+            return _undecided(m) if m.default else m  # "the duct stuff": which of them?
         moves = [c for c in m.candidates if c in self.linker.transport]
         if len(moves) > 1:
             moves = [c for c in moves if self.linker.nouns(c) == set(m.words) - GENERIC]

@@ -99,14 +99,25 @@ def _subsequence(short: str, long: str) -> bool:
     return all(ch in it for ch in short)
 
 
+_NO_APOSTROPHE = re.compile(
+    r"\b(?:do|does|did|is|are|was|were|has|have|had|should|would|could|must|need|ca|wo)"
+    r"(?=nt\b)"
+)
+
+
+def _apostrophes(text: str) -> list[tuple[int, int, str]]:
+    """ "doesnt" -> "doesn't": the negation the cue patterns spell with an apostrophe."""
+    return [(m.end(), m.end() + 2, "n't") for m in _NO_APOSTROPHE.finditer(text)]
+
+
 def repair(text: str, known: Iterable[str] = ()) -> Repaired:
     """``text`` (normalised) with misspelt cue words replaced; ``known`` words stay."""
     keep = frozenset(known) | _ENGLISH | NOT_TYPOS | GENERIC | PHRASE_END | STOP
     keep = keep | synonym_words()
-    edits = [*sound_alikes(text), *plan_hours(text), *implied_minutes(text)]
-    heard = {s for s, _, _ in edits}
+    edits = [*sound_alikes(text), *plan_hours(text), *implied_minutes(text), *_apostrophes(text)]
+    heard = [(s, e) for s, e, _ in edits]
     for m in _WORD_RE.finditer(text):
-        if m.start() in heard:
+        if any(s <= m.end() and m.start() <= e for s, e in heard):
             continue
         if (fixed := _fix(m.group(), keep)) is not None:
             edits.append((m.start(), m.end(), fixed))

@@ -98,7 +98,12 @@ class TaskLinks(LinkIndex):
                 for k, ch in enumerate(text[last_end : tok.start], start=last_end)
                 if not any(a <= k < b for a, b in sets)
             )
-            joined = current and gap_ok and re.fullmatch(r"[\s'-]*", between) is not None
+            joined = (
+                current
+                and gap_ok
+                and re.fullmatch(r"[\s'-]*", between) is not None
+                and not re.search(r"\s-+\s", between)  # "the conduit delivery - material"
+            )
             if word is not None and any(c in self._task_vocab for c in word.canons):
                 if not joined and current:
                     chunks.append(current)
