@@ -385,3 +385,20 @@ def test_make_adapter_gives_a_robot_adapter() -> None:
         }
     )
     assert (env.host, env.port, env.username) == ("h", 1, "x")
+
+
+def test_a_tracked_team_finds_its_work_in_an_order_it_continued() -> None:
+    """After a restart the twin's running T9#2 may be the update of a held order T1#1: the
+    team knows it by its actions' ids."""
+    order = TaskOrder(order_id="T9#2", task="T9", robots=("R2-1",), duration_hours=1.0)
+    team = Team.tracked(order, "T9#2")
+    team.started = True
+    work = {"T9#2:0:sitetwinTask": ActionView("T9#2:0:sitetwinTask", "sitetwinTask", "RUNNING")}
+    old = {"T1#1:0:sitetwinTask": ActionView("T1#1:0:sitetwinTask", "sitetwinTask", "FINISHED")}
+    team.observe("R2-1", _view(order_id="T7#1", order_update_id=3, actions=old, nodes=()))
+    assert team.events() == []  # not ours: nothing of T9#2 in it
+    team.observe("R2-1", _view(order_id="T1#1", order_update_id=3, actions={**old, **work}))
+    assert team.events() == []
+    done = {k: ActionView(k, "sitetwinTask", "FINISHED") for k in work}
+    team.observe("R2-1", _view(order_id="T1#1", order_update_id=3, actions=done, nodes=()))
+    assert [e.kind for e in team.events()] == ["finished"]
