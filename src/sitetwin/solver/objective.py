@@ -115,13 +115,13 @@ class Clock:
     """Time left of the solve's budget, shared by its phases.
 
     A solve that runs to its limit still has to read its plan out and assign robots
-    (~20 ms at 300 tasks): 2% of the limit, at most 50 ms, is kept for that, so a solve
-    ends within its limit.
+    (20-50 ms at 300 tasks, and CP-SAT stops a little late): 5% of the limit, at most
+    0.1 s, is kept for that, so a solve ends within its limit.
     """
 
     def __init__(self, limit_s: float) -> None:
         self.limit_s = limit_s
-        self.reserve_s = min(0.02 * limit_s, 0.05)
+        self.reserve_s = min(0.05 * limit_s, 0.1)
         self.started = time.monotonic()
 
     def left(self) -> float:
