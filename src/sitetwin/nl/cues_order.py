@@ -38,7 +38,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
     Spec(
         DEP,
         pattern(
-            rf"\b{CANT}\s+(?:be\s+)?(?:(?!take|last|need)[a-z]+\s+){{1,2}}?"
+            rf"\b{CANT}\s+(?:be\s+)?(?:take\s+place\s+|(?!take|last|need)[a-z]+\s+){{1,2}}?"
             r"(?:until|before|till|unless)\b"
         ),
     ),

@@ -57,7 +57,8 @@ _CLASSES: dict[str, str] = {
     "missing gone calibration charging service servicing tyre tire puncture "
     "decommissioned recalled leak leaking",
     "added": "more extra additional another new arrived arriving arrive added joined rented "
-    "hired loan borrowed delivered commissioned coming got gets received showed plus",
+    "hired loan borrowed delivered commissioned coming got gets received showed plus augmented "
+    "reinforced expanded",
     "back": "back fixed repaired returned restored online operational again",
 }
 _NEGATION = re.compile(r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't)\b")
@@ -65,7 +66,9 @@ _RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\
 _TO_DEPOT = re.compile(r"\bback\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)")
 _BACK_UP = re.compile(r"\bback\s+(?:up|online|in|on|from|to\s+work|again)\b|\bfixed|\brepaired")
 _INSTEAD = re.compile(r"\b(?:instead\s+of|rather\s+than|not|vs\.?|versus|from)\s*$")
-_PLUS = re.compile(r"(?:^|[\s(])([+-])\s*$")
+_TOTAL = re.compile(r"\s+(?:total|in\s+total|overall|all\s+in|altogether)\b")
+_PLUS = re.compile(r"(?:^|[\s(])(?:(\+)\s?|(-))$")
+"""A sign on an amount ("+1h", "-30 min"); a spaced dash ("quick - 45 min") is not one."""
 
 
 @lru_cache(maxsize=1)
@@ -99,6 +102,10 @@ _WISH = re.compile(
     r"|could|should|would|hope|hoping|maybe|might|asked)\b"
 )
 _HERE = re.compile(r"\b(?:here|arrived|on\s+site|today|delivered|this\s+morning|just)\b")
+_UNITS_MORE = re.compile(
+    rf"\b(?:by\s+)?(?P<n>{NUMBER})\s+(?:additional|extra|more|new|further)\s+"
+    r"(?:units?|robots?|bots?|machines?)\b"
+)
 _FEWER = re.compile(rf"\b(?P<n>{NUMBER})\s+(?:fewer|less)\b")
 _LINKED = re.compile(
     r"\b(?:no\s+longer|not|aren't|isn't)\s+(?:\w+\s+)?(?:linked|tied|connected|coupled|dependent)"
@@ -195,7 +202,10 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
     if "added" in words and not (_WISH.search(body) and not _HERE.search(body)):
         tok = words["added"][0]
         if not _negated_before(text, start, tok.start):
-            return [Cue(Kind.ROBOT_ADDED, tok.start, tok.end, strong=True)]
+            more = _UNITS_MORE.search(body)  # "the fleet ... augmented by one additional unit"
+            n = parse_number(more.group("n")) if more else None
+            value = float(n) if n is not None and n >= 1 and n == int(n) else None
+            return [Cue(Kind.ROBOT_ADDED, tok.start, tok.end, value, strong=True)]
     return []
 
 
@@ -291,7 +301,7 @@ def _duration_cues(
     s, e = chosen.start(), chosen.end()
     sign = _PLUS.search(text[start:s])
     if sign:
-        return [Cue(Kind.SHIFT, s, e, d.hours if sign.group(1) == "+" else -d.hours)]
+        return [Cue(Kind.SHIFT, s, e, d.hours if sign.group(1) else -d.hours)]
 
     def said(name: str) -> bool:
         return any(not _negated_before(text, start, t.start) for t in words.get(name, []))
@@ -309,6 +319,8 @@ def _duration_cues(
             for t in words.get(name, [])
         )
 
+    if _TOTAL.match(text, e):  # "was quick - 45 min total": the new length
+        return [Cue(Kind.DURATION, s, e, d.hours)]
     if near("more") or d.extra:
         return [Cue(Kind.DURATION_DELTA, s, e, d.hours)]
     if near("less"):

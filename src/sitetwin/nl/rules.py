@@ -70,7 +70,7 @@ _HYPOTHETICAL = re.compile(
 _INTERROGATIVE = re.compile(
     r"^(?:can|could|will|would|shall|should|is|are|was|were|do|does|did|has|have|had|what|when"
     r"|where|why|how|which|who|whose)\b(?!')"  # "can't paint till ..." states; "?" asks
-    r"(?!(?<=^do)\s+(?:the|a|an|all|both|this|that)\b)"  # "Do the framing first" is an order
+    r"(?!(?<=^do)\s+(?:the|a|an|all|both|this|that|not)\b)"  # "Do the framing first" orders
 )
 _POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please|pls|plz)\b")
 _REQUEST_IF = re.compile(
@@ -717,8 +717,9 @@ class _Reader:
 
     def _names_work(self, m: TaskMention) -> bool:
         """ "The ductwork", "the paint job", "the conduit crew": the work, not the thing."""
-        toks = tokenize(self.text, m.start, min(len(self.text), m.end + 8))
-        if any(canon(t.text) in _WORK or t.text.endswith("work") for t in toks):
+        near = tokenize(self.text, m.start, min(len(self.text), m.end + 30))
+        toks = [t for t in near if t.start < m.end + 8]  # whole words: "running" is not "run"
+        if any(canon(t.text) in _WORK or t.text.endswith("work") or t.text == "run" for t in toks):
             return True
         return any(  # "the glazing", "the cabling": a trade's word for its work
             t.text.endswith("ing") and canon(t.text) != stem(t.text)
