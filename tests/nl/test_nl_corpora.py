@@ -1,6 +1,9 @@
-"""Two hand-written corpora by authors who never saw the rules (emails and minutes in
-``messages_a``; terse texts, typos and voice notes in ``messages_b``), read as the paper
-scores: robot down/up count as their type's number change of -1/+1.
+"""Three hand-written corpora by authors who never saw the rules (emails and minutes in
+``messages_a``; terse texts, typos and voice notes in ``messages_b``; voice dictation,
+non-native English, formal client letters, robot technicians' logs and end-of-shift
+summaries in ``messages_c``), read as the paper scores: robot down/up count as their
+type's number change of -1/+1. These are the authors' tune parts; their held-out parts are
+not in the repository.
 
 The messages the rules still get wrong are listed in ``MISSES`` and marked as strict
 expected failures, so a fix shows up as an unexpected pass and the list must shrink.
@@ -22,45 +25,22 @@ from sitetwin.bench.narratives.messages import (
 from sitetwin.nl import interpret
 
 DATA = Path(__file__).parent / "data"
-MESSAGES = [m for f in ("messages_a.jsonl", "messages_b.jsonl") for m in load_messages(DATA / f)]
+CORPORA = ("messages_a.jsonl", "messages_b.jsonl", "messages_c.jsonl")
+MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
 MISSES = frozenset(
     [
-        "a-0012",
         "a-0017",
         "a-0019",
         "a-0023",
-        "a-0030",
         "a-0035",
         "a-0044",
-        "a-0047",
-        "a-0051",
-        "a-0062",
         "a-0065",
-        "a-0067",
-        "a-0070",
-        "a-0080",
-        "a-0083",
-        "a-0084",
-        "a-0086",
         "a-0097",
-        "a-0100",
         "a-0110",
-        "b-0016",
-        "b-0022",
-        "b-0032",
-        "b-0038",
         "b-0042",
-        "b-0044",
-        "b-0048",
-        "b-0049",
-        "b-0053",
-        "b-0058",
-        "b-0059",
-        "b-0063",
-        "b-0069",
-        "b-0072",
-        "b-0077",
-        "b-0082",
+        "c-0031",
+        "c-0058",
+        "c-0085",
     ]
 )
 
@@ -79,6 +59,6 @@ def test_corpus_message(message: Message) -> None:
 
 
 def test_corpora_are_whole() -> None:
-    assert len(MESSAGES) == 220
+    assert len(MESSAGES) == 340
     assert len({m.id for m in MESSAGES}) == len(MESSAGES)
     assert {m.id for m in MESSAGES} >= MISSES

@@ -254,7 +254,10 @@ def _pair_cues(
     return [Cue(kind, tok.start, tok.end, pred_first=pred_first)]
 
 
-_BY = re.compile(r"\b(?:by|deadline|latest|no\s+later\s+than)\s+(?:the\s+)?$")
+_BY = re.compile(
+    r"\b(?:by|deadline|latest|no\s+later\s+than|(?:finish|finished|done|complete|completed"
+    r"|end|ends|wrap\s+up|wrapped\s+up)\s+at)\s+(?:the\s+)?$"
+)
 _UNTIL = re.compile(r"\b(?:until|till|before|b4|earlier\s+than|prior\s+to)\s+(?:the\s+)?$")
 _FROM = re.compile(r"\b(?:after|from|at|earliest|start(?:s|ing)?|begin(?:s|ning)?)\s+(?:the\s+)?$")
 _CANT = re.compile(r"\b(?:can't|cannot|cant|won't|not|no|nobody|never|mustn't|shouldn't)\b")

@@ -119,8 +119,9 @@ _CORRECTION = re.compile(
 )
 _RESTATED = (
     rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but)\s+"
-    rf"(?:(?:actually|only|really|just|now)\s+)*(?P<v>{TIME_OR_DURATION})"
+    rf"(?:(?:actually|only|really|just|now)\s+)*[+-]?\s*(?P<v>{TIME_OR_DURATION})"
 )
+_REPORTED = re.compile(r"\bi\s+(?:wrote|said|mentioned|told\s+you|reported)\s+(?:that\s+)?")
 """The amount meant, after one said wrongly: "I said hour 8 - it's hour 9"."""
 _SO = re.compile(
     r"^\W*(?:so|which\s+means|that\s+means|meaning|i\.e\.|thus|hence|therefore"
@@ -354,9 +355,40 @@ class _Reader:
         if _CORRECTION.search(c.text):
             if len(self.out) == before:
                 self._correct_amount(c)
-            else:
-                self._restate(c, before)
+            elif not self._restate(c, before):
+                self._unreport(c, before)
             self._correct(before)
+        elif self._restated_after(views, i, before):  # "I wrote glass +2h. ...: it's +30 min"
+            self._correct_amount(c)
+            self._correct(before)
+
+    def _restated_after(self, views: list[_ClauseView], i: int, before: int) -> bool:
+        """A bare amount ("it's +30 min") right after a clause that corrects or reports."""
+        c = views[i].clause
+        return (
+            i > 0
+            and len(self.out) == before
+            and bool(_CORRECTION.search(views[i - 1].clause.text))
+            and compiled(_RESTATED).search(self.text, c.start, c.end) is not None
+        )
+
+    def _unreport(self, clause: Clause, before: int) -> None:
+        """ "I wrote that the frames would be late - it's the windows": what was reported
+        as said before is not said now."""
+        m = _REPORTED.search(self.text, clause.start, clause.end)
+        if m is None:
+            return
+        end = next((a for a, _ in _pieces(self.text, m.end(), clause.end)[1:]), clause.end)
+        n = sum(isinstance(d, Draft) for d in self.out[before:])
+        spans = iter(self._emitted[len(self._emitted) - n :])
+        kept: list[Draft | Clarification] = []
+        for d in self.out[before:]:
+            if isinstance(d, Draft):
+                s, e = next(spans)
+                if m.start() <= s and e <= end:
+                    continue
+            kept.append(d)
+        self.out[before:] = kept
 
     def _fallback(
         self, views: list[_ClauseView], i: int, history: list[TaskMention], before: int
@@ -475,17 +507,17 @@ class _Reader:
             if not isinstance(d, Draft) or _subject_of(d.change) not in subjects
         ]
 
-    def _restate(self, clause: Clause, before: int) -> None:
+    def _restate(self, clause: Clause, before: int) -> bool:
         """ "I said the deadline is hour 8 - it's hour 9": the clause's changes, with the
         amount it ends on."""
         drafts = [d for d in self.out[before:] if isinstance(d, Draft)]
         said = self._emitted[len(self._emitted) - len(drafts) :]
         m = compiled(_RESTATED).search(self.text, clause.start, clause.end)
         if m is None or not drafts or any(a <= m.start("v") < b for a, b in said):
-            return
+            return False
         hours = parse_timepoint(m.group("v"))
         if hours is None:
-            return
+            return False
         for k, d in enumerate(self.out[before:], start=before):
             if not isinstance(d, Draft):
                 continue
@@ -497,6 +529,7 @@ class _Reader:
             else:
                 continue
             self.out[k] = Draft(new, d.span, d.confidence)
+        return True
 
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given."""
