@@ -1,4 +1,5 @@
-"""One MQTT connection (paho-mqtt in its own network thread), bridged into an asyncio loop.
+"""One MQTT connection (paho-mqtt in its own network thread, or driven by the asyncio loop),
+bridged into an asyncio loop.
 
 paho reconnects by itself after the broker goes away; every (re)connect resubscribes and
 calls ``on_connect`` so the owner can resend what was not acknowledged. Callbacks run on the
@@ -8,6 +9,14 @@ Messages reach the loop in batches: paho's thread queues each one and wakes the 
 the queue was empty, so a burst costs one wake-up, not one per message. (Driving paho from the
 loop itself, without the thread, was tried and measured slower on 2 busy cores: the thread does
 the socket work in parallel with the loop's Python.)
+
+``driver="loop"`` has no thread: the asyncio loop watches the socket and calls paho's
+``loop_read``/``loop_write``/``loop_misc`` itself (paho's external event loop), reconnecting
+with the same backoff. It is for processes with many connections — the robot emulator runs
+a hundred vehicles, each its own connection, on one loop instead of a hundred paho threads
+that take the GIL from each other for every packet. Callbacks then run straight from the
+read, and ``stop``/``drop`` must be called on the loop (``close``/``abort`` work in either
+mode). The TCP (and TLS) connect itself blocks the loop briefly, as it blocks paho's thread.
 """
 
 from __future__ import annotations
@@ -21,6 +30,7 @@ import threading
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import paho.mqtt.client as mqtt
 from paho.mqtt.enums import CallbackAPIVersion
@@ -131,6 +141,7 @@ class Link:
         will: Will | None = None,
         client_id: str | None = None,
         loop: asyncio.AbstractEventLoop | None = None,
+        driver: Literal["thread", "loop"] = "thread",
     ) -> None:
         self.broker = broker
         self._loop = loop or asyncio.get_running_loop()
@@ -148,6 +159,12 @@ class Link:
         self._incoming: list[tuple[str, bytes]] = []
         self._incoming_lock = threading.Lock()
         self._tls_error: str | None = None
+        self.driver = driver
+        self._sock: socket.socket | None = None
+        """The socket the loop watches (``driver="loop"``)."""
+        self._misc: asyncio.TimerHandle | None = None
+        self._retry: asyncio.TimerHandle | None = None
+        self._delay_s = 0.0
         c = mqtt.Client(
             CallbackAPIVersion.VERSION2,
             client_id=self.client_id,
@@ -170,6 +187,11 @@ class Link:
         c.on_message = self._paho_message
         c.on_connect_fail = self._paho_connect_fail
         c.on_socket_open = _no_delay
+        if driver == "loop":
+            c.on_socket_open = self._socket_open
+            c.on_socket_close = self._socket_close
+            c.on_socket_register_write = self._want_write
+            c.on_socket_unregister_write = self._written
         self._client = c
 
     # -- control (asyncio side) ----------------------------------------------------------------
@@ -180,7 +202,10 @@ class Link:
             return
         self._started = True
         self._client.connect_async(self.broker.host, self.broker.port, self.broker.keepalive_s)
-        self._client.loop_start()
+        if self.driver == "loop":
+            self._loop.call_soon(self._try_connect)
+        else:
+            self._client.loop_start()
 
     async def wait_connected(self, timeout_s: float) -> None:
         """Return once connected; ``BrokerError`` with the reason as soon as the broker refuses
@@ -209,13 +234,32 @@ class Link:
             with contextlib.suppress(RuntimeError, ValueError):
                 info.wait_for_publish(timeout_s)
 
+    async def publish_confirmed(
+        self, topic: str, payload: bytes, *, retain: bool = False, timeout_s: float = 2.0
+    ) -> None:
+        """``publish_and_wait`` without blocking the loop (either driver)."""
+        if self.driver == "thread":
+            await asyncio.to_thread(
+                self.publish_and_wait, topic, payload, retain=retain, timeout_s=timeout_s
+            )
+            return
+        info = self._client.publish(topic, payload, qos=QOS, retain=retain)
+        deadline = self._loop.time() + timeout_s
+        while self.connected and not info.is_published() and self._loop.time() < deadline:
+            await asyncio.sleep(0.005)
+
     def stop(self) -> None:
         """Disconnect cleanly (no last will) and end the network thread. Blocks briefly."""
         if not self._started:
             return
         self._started = False
         self._client.disconnect()
-        self._client.loop_stop()
+        if self.driver == "loop":
+            self._cancel_timers()
+            if self._sock is not None:
+                self._client.loop_write()  # the DISCONNECT now; paho closes the socket after it
+        else:
+            self._client.loop_stop()
         self.connected = False
 
     def drop(self) -> None:
@@ -226,15 +270,107 @@ class Link:
         if not self._started:
             return
         self._started = False
-        self._client.loop_stop()
-        sock = self._client.socket()
-        if sock is not None:
-            sock.close()
+        if self.driver == "loop":
+            self._cancel_timers()
+            watched, self._sock = self._sock, None
+            if watched is not None:
+                self._unwatch(watched)
+                watched.close()
+        else:
+            self._client.loop_stop()
+            sock = self._client.socket()
+            if sock is not None:
+                sock.close()
         self.connected = False
+
+    async def close(self) -> None:
+        """``stop`` without blocking the loop (either driver)."""
+        if self.driver == "loop":
+            self.stop()
+        else:
+            await asyncio.to_thread(self.stop)
+
+    async def abort(self) -> None:
+        """``drop`` without blocking the loop (either driver)."""
+        if self.driver == "loop":
+            self.drop()
+        else:
+            await asyncio.to_thread(self.drop)
+
+    # -- the loop as paho's network loop (driver="loop") ---------------------------------------
+
+    def _try_connect(self) -> None:
+        self._retry = None
+        if not self._started or self._sock is not None:
+            return
+        try:
+            self._client.reconnect()
+        except OSError:  # refused, unreachable, TLS (ssl.SSLError is an OSError)
+            self._failed()
+            self._reconnect_later()
+            return
+        if self._misc is None:
+            self._misc = self._loop.call_later(1.0, self._housekeep)
+
+    def _reconnect_later(self) -> None:
+        if not self._started or self._retry is not None:
+            return
+        self._delay_s = min(max(1.0, 2 * self._delay_s), float(self.broker.reconnect_max_s))
+        self._retry = self._loop.call_later(self._delay_s, self._try_connect)
+
+    def _housekeep(self) -> None:
+        """Keepalive pings and their timeout, once a second (paho's ``loop_misc``)."""
+        self._misc = None
+        if not self._started:
+            return
+        if self._sock is not None:
+            self._client.loop_misc()
+        self._misc = self._loop.call_later(1.0, self._housekeep)
+
+    def _cancel_timers(self) -> None:
+        for t in (self._misc, self._retry):
+            if t is not None:
+                t.cancel()
+        self._misc = self._retry = None
+
+    def _socket_open(self, client: mqtt.Client, userdata: object, sock: object) -> None:
+        _no_delay(client, userdata, sock)
+        if isinstance(sock, socket.socket):
+            self._sock = sock
+            self._loop.add_reader(sock, self._readable)
+
+    def _socket_close(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
+        if isinstance(sock, socket.socket):
+            self._unwatch(sock)
+            if sock is self._sock:
+                self._sock = None
+
+    def _unwatch(self, sock: socket.socket) -> None:
+        with contextlib.suppress(ValueError, OSError):  # already closed
+            self._loop.remove_reader(sock)
+            self._loop.remove_writer(sock)
+
+    def _want_write(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
+        if isinstance(sock, socket.socket) and sock is self._sock:
+            self._loop.add_writer(sock, self._client.loop_write)
+
+    def _written(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
+        if isinstance(sock, socket.socket) and sock is self._sock:
+            with contextlib.suppress(ValueError, OSError):
+                self._loop.remove_writer(sock)
+
+    def _readable(self) -> None:
+        self._client.loop_read()
+        sock = self._sock  # TLS may hold decrypted bytes the selector cannot see
+        while isinstance(sock, ssl.SSLSocket) and sock is self._sock and sock.pending() > 0:
+            self._client.loop_read()
 
     # -- paho's thread -------------------------------------------------------------------------
 
     def _post(self, fn: Callable[..., None], *args: object) -> None:
+        if self.driver == "loop":  # we are on the loop already
+            fn(*args)
+            return
         with contextlib.suppress(RuntimeError):  # the loop is closed: we are shutting down
             self._loop.call_soon_threadsafe(fn, *args)
 
@@ -254,6 +390,7 @@ class Link:
         self._post(self._connected)
 
     def _paho_connect_fail(self, _client: mqtt.Client, _userdata: object) -> None:
+        # (driver="loop": never called, ``_try_connect`` calls ``_failed`` itself)
         self._post(self._failed)
 
     def _tls_failed(self, reason: str) -> None:
@@ -268,8 +405,16 @@ class Link:
         _properties: Properties | None,
     ) -> None:
         self._post(self._disconnected, str(reason))
+        if self.driver == "loop":
+            self._reconnect_later()  # nothing when we stopped or dropped
 
     def _paho_message(self, _client: mqtt.Client, _userdata: object, msg: mqtt.MQTTMessage) -> None:
+        if self.driver == "loop":
+            try:
+                self._on_message(msg.topic, bytes(msg.payload))
+            except Exception:  # one message must not keep the rest from the owner
+                log.exception("mqtt %s: error handling a message on %s", self.client_id, msg.topic)
+            return
         with self._incoming_lock:
             self._incoming.append((msg.topic, bytes(msg.payload)))
             if len(self._incoming) > 1:
@@ -305,6 +450,7 @@ class Link:
             self._refusal.set()  # retrying will not make the certificate trusted
 
     def _connected(self) -> None:
+        self._delay_s = 0.0
         self.connected = True
         self.connects += 1
         self.last_error = None

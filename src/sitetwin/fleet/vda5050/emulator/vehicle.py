@@ -12,6 +12,9 @@ OFFLINE on a clean stop, and the broker's last will says CONNECTIONBROKEN otherw
 Disruptions: ``break_down`` (a FATAL error; running work fails), ``repair``, ``slow`` (a task
 takes longer from now on) and ``go_silent`` (drop the connection without a goodbye, or stay
 connected but stop talking), as the simulated fleet's scenario offers.
+
+Each vehicle is its own MQTT connection (client id, last will, QoS 1), driven by the asyncio
+loop it runs on (``Link(driver="loop")``): a fleet in one process shares one network loop.
 """
 
 from __future__ import annotations
@@ -129,6 +132,7 @@ class EmulatedVehicle:
             subscriptions=[self._topic(Topic.ORDER), self._topic(Topic.INSTANT_ACTIONS)],
             will=Will(self._topic(Topic.CONNECTION), encode(will)),
             client_id=f"{self.config.id.manufacturer}-{self.config.id.serial_number}-{id(self):x}",
+            driver="loop",  # every vehicle's connection on this loop, no paho thread each
         )
 
     def start(self) -> None:
@@ -158,10 +162,10 @@ class EmulatedVehicle:
                 self.config.version,
                 {"connectionState": "OFFLINE"},
             )
-            await asyncio.to_thread(
-                link.publish_and_wait, self._topic(Topic.CONNECTION), encode(message), retain=True
+            await link.publish_confirmed(
+                self._topic(Topic.CONNECTION), encode(message), retain=True
             )
-        await asyncio.to_thread(link.stop)
+        await link.close()
 
     def _on_connect(self) -> None:
         if self.silent is not None:
@@ -211,7 +215,7 @@ class EmulatedVehicle:
         self.silent = mode
         if mode == "drop" and self._link is not None:
             link, self._link = self._link, None
-            await asyncio.to_thread(link.drop)
+            await link.abort()
 
     async def come_back(self) -> None:
         """Talk again after ``go_silent`` (reconnecting if the connection was dropped)."""
