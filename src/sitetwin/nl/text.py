@@ -128,7 +128,7 @@ _TASK_SYNONYMS: dict[str, tuple[str, ...]] = {
     "window": ("glazing", "glass", "pane", "panes"),
     "duct": ("ductwork", "ducting", "ventilation"),
     "electrical": ("electric", "electrics"),
-    "inspect": ("inspection", "survey", "walkthrough", "walkthru", "walkround", "check"),
+    "inspect": ("inspection", "survey", "walkthrough", "walkthru", "walkround"),
     "paint": ("painting", "painter", "coating", "coat"),
 }
 
