@@ -33,6 +33,7 @@ from sitetwin.bench.options import (
     require,
 )
 from sitetwin.bench.paper import FAMILIES, PAPER_RESULTS, paper_cases
+from sitetwin.bench.replan import replan_cmd
 from sitetwin.bench.report import ReportInfo, write_reports
 from sitetwin.bench.scale import scale_cmd
 from sitetwin.bench.solvers import MEASURES, SOLVERS
@@ -303,6 +304,7 @@ bench_app.command("psplib")(psplib_cmd)
 bench_app.command("mspsp")(mspsp_cmd)
 bench_app.command("fjsp")(fjsp_cmd)
 bench_app.command("scale")(scale_cmd)
+bench_app.command("replan")(replan_cmd)
 bench_app.command("twin")(twin_cmd)
 bench_app.command("ui")(ui_cmd)
 bench_app.command("mqtt")(mqtt_cmd)
