@@ -350,9 +350,20 @@ class Link:
             self._loop.remove_reader(sock)
             self._loop.remove_writer(sock)
 
-    def _want_write(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
-        if isinstance(sock, socket.socket) and sock is self._sock:
-            self._loop.add_writer(sock, self._client.loop_write)
+    def _want_write(self, client: mqtt.Client, _userdata: object, sock: object) -> None:
+        """paho has a packet to send: send it now (as paho does without a network thread),
+        and let the loop finish it when the socket's buffer is full."""
+        if not isinstance(sock, socket.socket) or sock is not self._sock:
+            return
+        client.loop_write()
+        if self._sock is sock and client.want_write():
+            self._loop.add_writer(sock, self._write_more)
+
+    def _write_more(self) -> None:
+        sock = self._sock
+        self._client.loop_write()
+        if sock is not None and sock is self._sock and not self._client.want_write():
+            self._written(self._client, None, sock)
 
     def _written(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
         if isinstance(sock, socket.socket) and sock is self._sock:
