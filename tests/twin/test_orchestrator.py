@@ -136,7 +136,10 @@ def test_late_reports_still_give_a_consistent_run(db_url: str) -> None:
 
 
 def test_a_team_starts_together(db_url: str) -> None:
-    """A task needing two robot types waits until both are free, then both start it."""
+    """A task needing two robot types waits until both are free, then both start it.
+
+    The team task is the longest, so the unique optimum does the two short tasks first
+    (a tie would let the solver put the team task first and test nothing)."""
     project = Project(
         name="team",
         robot_types={
@@ -146,7 +149,7 @@ def test_a_team_starts_together(db_url: str) -> None:
         tasks={
             "move": Task(name="Move beam", duration_hours=1.0, requires=["cargo"]),
             "look": Task(name="Scan wall", duration_hours=0.5, requires=["camera"]),
-            "both": Task(name="Place beam", duration_hours=0.5, requires=["cargo", "camera"]),
+            "both": Task(name="Place beam", duration_hours=1.0, requires=["cargo", "camera"]),
         },
     )
     summary = run_site(project, db_url, options=OPTIONS, sim=SimConfig(duration_noise=0))
@@ -155,9 +158,9 @@ def test_a_team_starts_together(db_url: str) -> None:
         state = fold(store.events("default"))
     both = state.tasks["both"]
     assert set(both.robots) == {"A-1", "B-1"}
-    assert both.started_hours == pytest.approx(
-        max(state.tasks["move"].finished_hours or 0, state.tasks["look"].finished_hours or 0)
-    )
+    move, look = state.tasks["move"].finished_hours, state.tasks["look"].finished_hours
+    assert move is not None and look is not None and look < move
+    assert both.started_hours == pytest.approx(move)
 
 
 async def _open(db_url: str, site_id: str = "s") -> tuple[EventStore, Site]:
