@@ -48,7 +48,9 @@ def test_a_small_bench_end_to_end(tmp_path: Path) -> None:
     assert stream["every_client_in_order"] and stream["live_messages"] > 0
     assert set(report["measured"]) == set(TARGETS)
     assert report["command"].startswith("sitetwin bench twin --out ")
+    assert report["settings"]["time_limit_s"] == 2 and "--time-limit" not in report["command"]
     text = (out / "report.md").read_text()
     bars = [e for e in ET.parse(out / "targets.svg").getroot().iter() if e.get("class") == "figure"]
     assert len(bars) == len(TARGETS)
     assert "p95 event → SSE delivery, 2 clients, 7200x" in text and "while a replan runs" in text
+    assert "plans, at most 2 s each" in text

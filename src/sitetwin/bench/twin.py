@@ -101,8 +101,11 @@ class TwinBenchConfig(BaseModel):
     """Site hours per real hour of each stream phase: busy, and far beyond any real site."""
     stream_seconds: float = 60.0
     """At most this long per stream phase (it also ends when the site completes)."""
-    time_limit_s: float = 5.0
-    """Solver time limit per plan (300 tasks rarely prove optimal: a limit bounds a replan)."""
+    time_limit_s: float = 2.0
+    """Solver time limit per plan, the first and every replan (the served twin's
+    ``--time-limit``): 300 tasks rarely prove optimal, so a limit bounds a replan, and
+    ``sitetwin bench replan`` shows one change at 300 tasks / 50 robots replanned, checked,
+    in 2 s."""
     workers: int = 2
     store_events: int = 5000
     burst_reports: int = 20000
@@ -689,7 +692,8 @@ def markdown(result: TwinBenchResult, command: str, machine: dict[str, Any]) -> 
         "",
         f"{r['tasks']} tasks, {r['robots']} robots; {r['events']} events ({r['robot_reports']} "
         f"robot reports) in {r['wall_s']} s, of which the solver took {r['solve_s']} s over "
-        f"{r['plan_versions']} plans (statuses: {', '.join(r['plan_statuses'])}). "
+        f"{r['plan_versions']} plans, at most {result.config.time_limit_s:g} s each "
+        f"(statuses: {', '.join(r['plan_statuses'])}). "
         f"{r['ingest_events_per_s']} events/s over the whole run, "
         f"{r['ingest_events_per_s_outside_solves']} events/s outside the solver's time (at "
         "maximum speed the simulation waits while the twin replans). Plan v1 makespan "
@@ -778,7 +782,9 @@ def twin_cmd(
         typer.Option(min=1, help="Pace of a stream phase (x); repeatable. Default 600 and 3600."),
     ] = None,
     stream_seconds: Annotated[float, typer.Option(min=1, help="Longest stream phase (s).")] = 60.0,
-    time_limit: Annotated[float, typer.Option(help="Solver seconds per plan.")] = 5.0,
+    time_limit: Annotated[
+        float, typer.Option(min=0.01, help="Solver seconds per plan (the first and replans).")
+    ] = 2.0,
     workers: Annotated[int, typer.Option(min=1, help="CP-SAT workers.")] = 2,
     store_events: Annotated[int, typer.Option(min=10, help="Appends in the store phase.")] = 5000,
     burst_reports: Annotated[
