@@ -8,8 +8,10 @@ duration of zero) becomes a question saying why. What is left applies as a whole
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from threading import Lock
 
 from sitetwin.changes import (
     AddConflict,
@@ -77,12 +79,42 @@ def is_no_op(project: Project, change: Change) -> bool:
 
 def problem(project: Project, change: Change) -> str | None:
     """Why ``change`` cannot be applied to ``project`` (one line), or None if it can."""
-    try:
-        apply_one(project, change)
-    except InputError as e:
+    result = _applied(project, (), change, project)
+    if isinstance(result, str):
         said = describe(change, project)
-        return str(e).split(said, 1)[-1].lstrip(": ") or str(e)
+        return result.split(said, 1)[-1].lstrip(": ") or result
     return None
+
+
+_APPLIED: OrderedDict[tuple[int, tuple[Change, ...]], tuple[Project, Project | str]] = (
+    OrderedDict()
+)
+_APPLIED_SIZE = 1024
+_LOCK = Lock()
+
+
+def _applied(
+    base: Project, done: tuple[Change, ...], change: Change, running: Project
+) -> Project | str:
+    """``apply_one(running, change)`` or its error, where ``running`` is ``base`` with
+    ``done`` applied; remembered, since validating a project is most of the time a read
+    takes and the same project is read again and again (a session, a benchmark)."""
+    key = (id(base), (*done, change))
+    with _LOCK:
+        hit = _APPLIED.get(key)
+        if hit is not None and hit[0] is base:  # the id is held by the entry: never reused
+            _APPLIED.move_to_end(key)
+            return hit[1]
+    result: Project | str
+    try:
+        result = apply_one(running, change)
+    except InputError as e:
+        result = str(e)
+    with _LOCK:
+        _APPLIED[key] = (base, result)
+        while len(_APPLIED) > _APPLIED_SIZE:
+            _APPLIED.popitem(last=False)
+    return result
 
 
 def _quote(text: str, span: tuple[int, int]) -> str:
@@ -100,6 +132,7 @@ def settle(
     changes: list[Extracted] = []
     questions: list[Clarification] = []
     running = project
+    done: tuple[Change, ...] = ()
     for item in items:
         if isinstance(item, Clarification):
             questions.append(item)
@@ -117,11 +150,10 @@ def settle(
                 )
             )
             continue
-        try:
-            new = apply_one(running, item.change)
-        except InputError as e:
+        new = _applied(project, done, item.change, running)
+        if isinstance(new, str):
             said = describe(item.change, running)
-            reason = str(e).split(said, 1)[-1].lstrip(": ")
+            reason = new.split(said, 1)[-1].lstrip(": ")
             questions.append(
                 Clarification(
                     question=f"{said} cannot be applied ({reason}); what is meant?",
@@ -131,7 +163,7 @@ def settle(
                 )
             )
             continue
-        running = new
+        running, done = new, (*done, item.change)
         changes.append(
             Extracted(change=item.change, span=item.span, text=quote, confidence=item.confidence)
         )

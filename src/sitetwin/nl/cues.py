@@ -20,7 +20,6 @@ from sitetwin.nl.numbers import (
     DURATION,
     FACTOR,
     TIMEPOINT,
-    compiled,
     parse_duration,
     parse_factor,
     parse_timepoint,
@@ -72,15 +71,19 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
     return kind, value, end
 
 
+_MAY_BE_TIME = re.compile(r"\d|hour|hr|min|half|quarter|\bh\b")
+"""Every duration and point of plan time has a digit or one of these words."""
+_MAY_BE_FACTOR = re.compile(r"twice|double|triple|thrice|half|times|%|percent|per\s+cent")
+
+
 def _quantities(text: str, start: int, stop: int) -> frozenset[str]:
-    """Which quantities the text holds: a pattern whose value needs another cannot match."""
-    found = {
-        name
-        for name, source in (("D", DURATION), ("TP", TIMEPOINT), ("F", FACTOR))
-        if compiled(source).search(text, start, stop)
-    }
-    if found & {"D", "TP"}:
-        found.add("TD")
+    """Which quantities the text may hold: a pattern whose value needs one it cannot hold
+    cannot match. A word test, far cheaper than the grammar (an overestimate is safe)."""
+    found: set[str] = set()
+    if _MAY_BE_TIME.search(text, start, stop):
+        found |= {"D", "TP", "TD"}
+    if _MAY_BE_FACTOR.search(text, start, stop):
+        found.add("F")
     return frozenset(found)
 
 
