@@ -48,7 +48,7 @@ def test_a_small_bench_end_to_end(tmp_path: Path) -> None:
     assert stream["every_client_in_order"] and stream["live_messages"] > 0
     assert set(report["measured"]) == set(TARGETS)
     assert report["command"].startswith("sitetwin bench twin --out ")
-    assert report["settings"]["time_limit_s"] == 2 and "--time-limit" not in report["command"]
+    assert report["settings"]["time_limit_s"] == 2 and "--time-limit 2" in report["command"]
     text = (out / "report.md").read_text()
     bars = [e for e in ET.parse(out / "targets.svg").getroot().iter() if e.get("class") == "figure"]
     assert len(bars) == len(TARGETS)

@@ -101,11 +101,12 @@ class TwinBenchConfig(BaseModel):
     """Site hours per real hour of each stream phase: busy, and far beyond any real site."""
     stream_seconds: float = 60.0
     """At most this long per stream phase (it also ends when the site completes)."""
-    time_limit_s: float = 2.0
-    """Solver time limit per plan, the first and every replan (the served twin's
-    ``--time-limit``): 300 tasks rarely prove optimal, so a limit bounds a replan, and
-    ``sitetwin bench replan`` shows one change at 300 tasks / 50 robots replanned, checked,
-    in 2 s."""
+    time_limit_s: float = 5.0
+    """Solver time limit per plan: the served twin's ``--time-limit``, for its first plan and
+    every replan alike. 300 tasks rarely prove optimal, so a limit bounds a replan; one
+    change replans in 2 s (``sitetwin bench replan``), but the first plan of this site needs
+    more: at 2 s the served twin found none on the loaded 2-core machine, and a 2 s solve
+    in-process scores 20 954 against 18 974 at 5 s."""
     workers: int = 2
     store_events: int = 5000
     burst_reports: int = 20000
@@ -784,7 +785,7 @@ def twin_cmd(
     stream_seconds: Annotated[float, typer.Option(min=1, help="Longest stream phase (s).")] = 60.0,
     time_limit: Annotated[
         float, typer.Option(min=0.01, help="Solver seconds per plan (the first and replans).")
-    ] = 2.0,
+    ] = 5.0,
     workers: Annotated[int, typer.Option(min=1, help="CP-SAT workers.")] = 2,
     store_events: Annotated[int, typer.Option(min=10, help="Appends in the store phase.")] = 5000,
     burst_reports: Annotated[
