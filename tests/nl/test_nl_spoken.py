@@ -109,6 +109,21 @@ CASES: list[tuple[str, list[Change]]] = [
     ("the inspection will need a full hour", [SetDuration(task="T14", hours=1)]),
     ("the wiring will take 1 hour and half", [SetDuration(task="T12", hours=1.5)]),
     ("drilling was quick - 20 min total", [SetDuration(task="T6", hours=1 / 3)]),
+    ("new ETA for the window glass is hour 3", [SetEarliestStart(task="T3", hours=3)]),
+    (
+        "drilling crew says they need another 30 mins on the wall",
+        [SetDuration(task="T6", hours=1)],
+    ),
+    # a verb said once for two changes
+    (
+        "heads up: framing for the ducts is delayed by 90 minutes and the hvac duct install "
+        "by an hour",
+        [ShiftStart(task="T10", hours=1.5), ShiftStart(task="T11", hours=1)],
+    ),
+    (
+        "the drilling runs over by 20 min and the wiring by half an hour",
+        [SetDuration(task="T6", hours=0.5 + 1 / 3), SetDuration(task="T12", hours=2.5)],
+    ),
     # negations written without an apostrophe
     (
         "painting doesnt need to wait for wiring anymore",

@@ -86,9 +86,7 @@ def problem(project: Project, change: Change) -> str | None:
     return None
 
 
-_APPLIED: OrderedDict[tuple[int, tuple[Change, ...]], tuple[Project, Project | str]] = (
-    OrderedDict()
-)
+_APPLIED: OrderedDict[tuple[int, tuple[Change, ...]], tuple[Project, Project | str]] = OrderedDict()
 _APPLIED_SIZE = 1024
 _LOCK = Lock()
 

@@ -37,6 +37,7 @@ _NOT_BACK = frozenset(
     )
 )
 _FACTOR_WORDS = {"doub": 2.0, "trip": 3.0, "halv": 0.5}
+_ON_TOP = re.compile(r"\b(?:another|a\s+further|further|extra|additional)\s+$")
 _MORE_AFTER = re.compile(r"\s+(?:longer|more|extra|additional|over)\b")
 _LESS_AFTER = re.compile(r"\s+(?:less|shorter|quicker|faster|fewer)\b")
 
@@ -54,6 +55,8 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
         value = None if d is None else d.hours * spec.sign
         if kind is Kind.DURATION and d is not None:
             after = text[m.end("v") :]
+            if _ON_TOP.search(text, m.start(), m.start("v")):  # "need another 30 mins"
+                kind = Kind.DURATION_DELTA
             if more := _MORE_AFTER.match(after):
                 kind, end = Kind.DURATION_DELTA, max(end, m.end("v") + more.end())
             elif less := _LESS_AFTER.match(after):

@@ -209,7 +209,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"\b(?:delay|delays|delayed|delaying|postpone|postpones|postponed|postponing|push"
-            r"|pushes|pushed|pushing|shift|shifts|shifted|shifting)\s+[a-z0-9' .-]{1,60}?\s+"
+            r"|pushes|pushed|pushing|shift|shifts|shifted|shifting)\s+"
+            r"(?:(?!by\b|and\b)[a-z0-9' .-]){1,60}?\s+"  # "delayed by 90 min and X by 1 h"
             r"(?:(?:back\s+|later\s+)?by|back|later)\s+§H(?P<v>§D)"
         ),
     ),
@@ -282,6 +283,8 @@ TIME_SPECS: tuple[Spec, ...] = (
     ),
     Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
     Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
+    # "new ETA for the glass is hour 3": it can start no earlier
+    Spec(E, pattern(r"\beta\b[^;.]{0,40}?\b(?:is|now|at|of|to|=|:)\s*(?P<v>§TP)")),
     Spec(E, pattern(r"\bwait(?:s|ing)?\s+(?:until|till)\s+(?P<v>§TP)")),
     Spec(
         DL,

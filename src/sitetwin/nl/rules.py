@@ -213,6 +213,28 @@ _SELF_FIX = re.compile(
 
 
 _TOOL = re.compile(r"\b(?:with|using|via|by|thanks\s+to)\s+(?:the|a|an|our|its|their)?\s*$")
+_GAPPED = (
+    rf"\band\s+(?:the\s+)?(?:[a-z][a-z'-]*\s+){{1,5}}?(?:by|for)\s+(?P<v>{DURATION})"
+    r"(?!\s+(?:late|early|later|earlier|longer|shorter|more|less))"
+)
+
+
+def _gapped(text: str, clause: Clause, cues: list[Cue]) -> list[Cue]:
+    """ "X is delayed by 90 min and Y by an hour": the verb said once, for both."""
+    out: list[Cue] = []
+    for cue in cues:
+        if cue.kind not in (Kind.SHIFT, Kind.DURATION_DELTA) or cue.value is None:
+            continue
+        for m in compiled(_GAPPED).finditer(text, cue.end, clause.end):
+            d = parse_duration(m.group("v"))
+            taken = any(c.start < m.end() and m.start("v") < c.end for c in [*cues, *out])
+            if d is None or taken:
+                continue
+            value = d.hours if cue.value >= 0 else -d.hours
+            out.append(replace(cue, start=m.start("v"), end=m.end(), value=value))
+    return out
+
+
 _TAKEN_BACK = re.compile(r"\bno\W+(?:sorry|wait|i\s+mean)\b")
 
 
@@ -600,6 +622,7 @@ class _Reader:
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
         tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
+        cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
         robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
         if any(c.kind in _WORK_KINDS for c in cues) and not any(
             c.kind in _ROBOT_KINDS for c in cues
