@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import json
 import re
+from pathlib import Path
 
 import pytest
 
 from sitetwin.nl.numbers import (
     COUNT,
     DURATION,
+    DURATION_NAMED_PLAIN,
     FACTOR,
     TIME_OR_DURATION,
     Count,
@@ -150,3 +153,26 @@ def test_not_numbers() -> None:
     assert parse_ordinal("second") == 2
     assert parse_ordinal("3rd") == 3
     assert parse_ordinal("next") is None
+
+
+def test_compact_duration_grammar_matches_as_the_parsing_one() -> None:
+    """``DURATION`` is written compactly (fast to compile); it must match what the grammar
+    ``parse_duration`` reads matches, at every position of hand-written messages."""
+    compact, full = re.compile(DURATION), re.compile(DURATION_NAMED_PLAIN)
+    data = Path(__file__).parent / "data"
+    texts = [
+        json.loads(line)["text"].lower()
+        for f in sorted(data.glob("messages_*.jsonl"))
+        for line in f.read_text().splitlines()
+    ]
+    texts += [
+        "2h30 late, an hour and a half, a couple of hours and a half, 1 and a half hours",
+        "2 and three quarters hours, an extra 15 min, another hour, a quarter of an hour",
+        "three-quarters of an hour, half an hour, 90m, 2 hours 45, a full hour, a single hour",
+        "two hours, 30 minutes; one hour and half; a hundred and twenty minutes; an half hour",
+        "forty-five minutes, a couple of minutes, 1.5h, 3 hrs, twenty five mins, a minute",
+    ]
+    for text in texts:
+        for pos in range(len(text)):
+            a, b = compact.match(text, pos), full.match(text, pos)
+            assert (a and a.group()) == (b and b.group()), text[pos : pos + 40]

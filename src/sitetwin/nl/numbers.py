@@ -119,8 +119,35 @@ def _plain(named: str) -> str:
     return re.sub(r"\(\?P<\w+>", "(?:", named)
 
 
-DURATION = rf"(?:\b{_plain(_DURATION_NAMED)})"
-"""A length of time: ``90 min``, ``an hour and a half``, ``another 30 minutes``."""
+_AND_FRACTION = rf"[\s-]+and[\s-]+(?:(?:a|one)[\s-]+)?(?:half|quarter)[\s-]+{_X}?{_H}"
+_AND_THREE_QUARTERS = rf"\s+and\s+three[\s-]quarters?\s+{_X}?{_H}"
+_HOURS_AND_FRACTION = rf"[\s-]+{_X}?{_H}[\s-]+and[\s-]+(?:an?[\s-]+)?(?:half|quarter)"
+_HOURS_MINUTES = rf"\s*-?\s*{_X}?{_H}\s*,?\s*(?:and\s+)?{NUMBER}\s*-?\s*{_M}"
+_HOURS_BARE_MINUTES = r"\s*-?\s*" + _H + r"\s+[1-5]\d(?=\s*(?:$|[,.;!)]|and\b|because\b|bc\b))"
+_HOURS = rf"\s*-?\s*{_X}?{_H}"
+_MINUTES = rf"\s*-?\s*{_X}?{_M}"
+_FIXED = (
+    r"\d+h\d\d|(?:a\s+)?full\s+hour"
+    r"|half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?hour|half\s+of\s+an\s+hour"
+    r"|three[\s-]quarters?\s+of\s+an\s+hour|another\s+hour"
+    r"|(?:(?:a|one)[\s-]+)?quarter(?:\s+of)?(?:\s+an)?[\s-]+hour"
+)
+DURATION = (
+    r"(?:\b(?:(?:an?\s+)?(?:extra|additional|further)\s+|another\s+)?(?:"
+    rf"{NUMBER}(?:{_AND_FRACTION}|{_AND_THREE_QUARTERS}|{_HOURS_AND_FRACTION}|{_HOURS_MINUTES}"
+    rf"|{_HOURS_BARE_MINUTES}|{_HOURS}|{_MINUTES})"
+    rf"|a\s+couple\s+of{_MINUTES}"
+    rf"|(?:a\s+couple\s+of|a\s+single|an?)(?:{_HOURS_AND_FRACTION}|{_HOURS_MINUTES}"
+    rf"|{_HOURS_BARE_MINUTES}|{_HOURS})"
+    rf"|{_FIXED}|[1-9]\d{{1,2}}m"
+    r")(?![\w]))"
+)
+"""A length of time: ``90 min``, ``an hour and a half``, ``another 30 minutes``. The same
+strings as ``_DURATION_NAMED`` (which ``parse_duration`` reads), with the number grammar
+written three times instead of nine: it is embedded in most cue patterns, and compiling
+it is most of what the first read costs."""
+DURATION_NAMED_PLAIN = rf"(?:\b{_plain(_DURATION_NAMED)})"
+"""``DURATION`` as written for parsing (the tests check that both match alike)."""
 
 _FACTOR_NAMED = (
     r"(?:"
