@@ -18,6 +18,7 @@ from sitetwin.changes import (
     Change,
     RemoveDependency,
     RobotCount,
+    RobotDown,
     RobotUp,
     SetDeadline,
     SetDuration,
@@ -91,6 +92,9 @@ CASES: list[tuple[str, list[Change]]] = [
     ),
     ("R7-1 is back, so we have our inspection robot again", [RobotUp(robot="R7-1")]),
     ("the inspection robot can't start before hour 2", [SetEarliestStart(task="T14", hours=2)]),
+    # non-native English about robots
+    ("The robot which have the camera is broken since morning.", [RobotDown(robot="R7-1")]),
+    ("We are have one cargo robot less today.", [RobotCount(robot_type="R1", delta=-1)]),
     (
         "don't run the sprayer at the same time as the drilling",
         [AddConflict(tasks=("T13", "T6"))],

@@ -106,7 +106,8 @@ _UNITS_MORE = re.compile(
     rf"\b(?:by\s+)?(?P<n>{NUMBER})\s+(?:additional|extra|more|new|further)\s+"
     r"(?:units?|robots?|bots?|machines?)\b"
 )
-_FEWER = re.compile(rf"\b(?P<n>{NUMBER})\s+(?:fewer|less)\b")
+_FEWER = re.compile(rf"\b(?P<n>{NUMBER})\s+(?:[a-z-]+\s+){{0,4}}?(?:fewer|less)\b(?!\s+than)")
+"""How many fewer: "two fewer sprayers", "one cargo robot less"."""
 _LINKED = re.compile(
     r"\b(?:no\s+longer|not|aren't|isn't)\s+(?:\w+\s+)?(?:linked|tied|connected|coupled|dependent)"
     r"|\bindependent(?:ly)?\b"

@@ -26,6 +26,8 @@ _COUNT_BEFORE = re.compile(
 )
 
 
+_RELATIVE = frozenset({"which", "that", "who"})
+_HAVE = frozenset({"has", "have", "had", "carries", "carry", "uses", "use"})
 _PUNCT = re.compile(r"[,;:]|\s-+\s")
 
 
@@ -203,6 +205,10 @@ class RobotLinks(LinkIndex):
             hi = i
             while hi + 1 < len(words) and hi - i < 12:
                 nxt = words[hi + 1][0]
+                after = words[hi + 2][0].text if hi + 2 < len(words) else ""
+                if nxt.text in _RELATIVE and after in _HAVE:  # "the robot which have the camera"
+                    hi += 2
+                    continue
                 if nxt.text in PHRASE_END or any(a <= nxt.start < b for a, b in taken):
                     break
                 if _PUNCT.search(text, words[hi][0].end, nxt.start):
