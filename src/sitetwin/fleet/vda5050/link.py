@@ -228,7 +228,11 @@ class Link:
     def publish_and_wait(
         self, topic: str, payload: bytes, *, retain: bool = False, timeout_s: float = 2.0
     ) -> None:
-        """Send and wait (blocking) until the broker has it; for goodbyes before a disconnect."""
+        """Send and wait (blocking) until the broker has it; for goodbyes before a disconnect.
+        Not with ``driver="loop"`` (it would block the loop that must read the broker's
+        answer): use ``publish_confirmed``."""
+        if self.driver == "loop":
+            raise RuntimeError("publish_and_wait blocks the loop that drives this link")
         info = self._client.publish(topic, payload, qos=QOS, retain=retain)
         if self.connected:
             with contextlib.suppress(RuntimeError, ValueError):
@@ -249,7 +253,8 @@ class Link:
             await asyncio.sleep(0.005)
 
     def stop(self) -> None:
-        """Disconnect cleanly (no last will) and end the network thread. Blocks briefly."""
+        """Disconnect cleanly (no last will) and end the network thread. Blocks briefly
+        (``driver="loop"``: sends the DISCONNECT and returns; call it on the loop)."""
         if not self._started:
             return
         self._started = False
@@ -265,7 +270,8 @@ class Link:
     def drop(self) -> None:
         """End the connection without a goodbye, as a crash would: the broker sends the will.
 
-        Blocks up to a second (paho's network loop notices the stop between reads).
+        Blocks up to a second (paho's network loop notices the stop between reads;
+        ``driver="loop"``: closes the socket at once; call it on the loop).
         """
         if not self._started:
             return
