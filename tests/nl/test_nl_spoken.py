@@ -36,6 +36,9 @@ CASES: list[tuple[str, list[Change]]] = [
     ("drilling takes three ours now", [SetDuration(task="T6", hours=3)]),
     ("the inspection cant start before our two", [SetEarliestStart(task="T14", hours=2)]),
     ("painting needs to ours more than planned", [SetDuration(task="T13", hours=3)]),
+    ("so the painting is gonna be like won our late", [ShiftStart(task="T13", hours=1)]),
+    ("drilling will take too ours", [SetDuration(task="T6", hours=2)]),
+    ("the wiring has to be done by our ate", [SetDeadline(task="T12", hours=8)]),
     # a thing taken back at once
     (
         "the conduit delivery is two hours late no sorry thirty minutes late",
@@ -164,6 +167,8 @@ def test_spoken_and_written(text: str, expected: list[Change]) -> None:
         "everything is running to plan, robots charged, no delays from suppliers",
         "until further notice the site stays closed on sundays",
         "please keep the welfare cabin tidy - 15 people on site today",
+        "we won the bid, too bad about the rain",
+        "I ate lunch at our site office",
     ],
 )
 def test_nothing_changes(text: str) -> None:
