@@ -100,7 +100,11 @@ def test_replan_command_writes_consistent_records(tmp_path: Path) -> None:
     md = (out / "report.md").read_text()
     assert "## Replans" in md and md.count("| ok |") == 3
     svg = ET.parse(out / "replan.svg").getroot()
-    assert len(svg.findall(".//{http://www.w3.org/2000/svg}rect[@class='figure']")) == 3
+    bars = svg.findall(".//{http://www.w3.org/2000/svg}rect[@class='figure']")
+    assert len(bars) == 3
+    titles = [b.findtext("{http://www.w3.org/2000/svg}title") or "" for b in bars]
+    assert [t.split(":")[0] for t in titles] == ["site"] * 3
+    assert "down" in titles[1] and titles[0].endswith(" s")
     assert {"times.svg", "gaps.svg"} <= {p.name for p in out.iterdir()}
 
 

@@ -54,6 +54,8 @@ __all__ = [
     "pick_change",
     "replan_cases",
     "replan_cmd",
+    "replan_plot",
+    "short_change",
     "timed_replan",
 ]
 
@@ -367,17 +369,37 @@ def append_replan(out: Path, records: list[Record], limit_s: float) -> Path:
     ]
     js.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
     svg = out / "replan.svg"
-    figures = [
-        Target(
-            str(r.meta.get("change_text", r.name)) + f" ({r.family})",
-            r.meta.get("to_checked_plan_s"),
-            TARGET_S,
-            "s",
-        )
-        for r in records
-    ]
-    svg.write_text(target_plot("One change, replanned: seconds to a checked plan", figures))
+    svg.write_text(replan_plot(data["replan"]), encoding="utf-8")
     return svg
+
+
+def short_change(change: dict[str, Any]) -> str:
+    """A change in a few words, for a plot label: ``T12.8 3 h``, ``R6-1 down``."""
+    match change.get("kind"):
+        case "duration":
+            return f"{change['task']} takes {change['hours']:g} h"
+        case "earliest_start":
+            return f"{change['task']} not before {change['hours']:g} h"
+        case "robot_down":
+            return f"{change['robot']} down"
+    return str(change.get("kind", "?"))
+
+
+def replan_plot(rows: list[dict[str, Any]]) -> str:
+    """``replan.svg``: each replan's seconds to a checked plan against the 2 s target."""
+    figures = []
+    for row in rows:
+        took = row.get("to_checked_plan_s")
+        site = str(row.get("site", row["name"]))
+        figures.append(
+            Target(
+                f"{site}: {short_change(row.get('change', {}))}",
+                round(took, 2) if isinstance(took, float) else None,
+                TARGET_S,
+                "s",
+            )
+        )
+    return target_plot("One change replanned: seconds to a checked plan", figures)
 
 
 def _names(text: str, allowed: tuple[str, ...], option: str) -> list[str]:
