@@ -25,6 +25,7 @@ __all__ = [
     "coarsened",
     "minimal_teams",
     "time_grid",
+    "topological_order",
 ]
 
 MAX_MODES = 256
@@ -346,3 +347,20 @@ def coarsened(inst: Instance) -> Instance:
         horizon=inst.horizon // g,
         at=inst.at // g,
     )
+
+
+def topological_order(inst: Instance) -> list[str]:
+    """The free tasks, each after its free predecessors (Kahn's algorithm, project order)."""
+    waiting = {t: sum(1 for p in d.after if p in inst.tasks) for t, d in inst.tasks.items()}
+    succs: dict[str, list[str]] = {t: [] for t in inst.tasks}
+    for d in inst.tasks.values():
+        for p in d.after:
+            if p in inst.tasks:
+                succs[p].append(d.id)
+    order = [t for t, n in waiting.items() if n == 0]
+    for t in order:  # grows while it is read
+        for s in succs[t]:
+            waiting[s] -= 1
+            if waiting[s] == 0:
+                order.append(s)
+    return order

@@ -136,11 +136,17 @@ PROOF_SEARCH_MAX_TASKS = 40
 
 
 def new_solver(
-    options: SolveOptions, time_limit: float, *, tasks: int = 0, cliques: bool = False
+    options: SolveOptions,
+    time_limit: float,
+    *,
+    tasks: int = 0,
+    cliques: bool = False,
+    makespan_only: bool = False,
 ) -> cp_model.CpSolver:
     """A CP-SAT solver with the options' limits, workers and seed, tuned to the size.
 
     ``cliques``: the model has conflict cliques (NoOverlaps of three or more tasks).
+    ``makespan_only``: nothing but the makespan is minimised (RCPSP-like benchmarks).
     """
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = time_limit
@@ -150,7 +156,7 @@ def new_solver(
     # CP-SAT's own SIGINT handler leaves SIGINT at SIG_DFL after a solve: a server (or any
     # caller) that solved once would then die on Ctrl-C without shutting down.
     s.parameters.catch_sigint_signal = False
-    if options.workers == 2 and tasks <= PROOF_SEARCH_MAX_TASKS:
+    if options.workers == 2 and tasks <= PROOF_SEARCH_MAX_TASKS and not makespan_only:
         # Measured on the paper families: the optimum is usually found at once (hint, first
         # solution); what takes time is the proof. Two complete tree searches prove 5-10x
         # faster than CP-SAT's 2-worker default of one search plus LNS. On large instances
@@ -163,6 +169,10 @@ def new_solver(
         # slowest conflict instances).
         s.parameters.cp_model_probing_level = 0
         s.parameters.num_full_subsolvers = 2
+    # Makespan alone (PSPLIB J30 / MSPSP-like: scarce pools, no sum of ends whose bound the
+    # proof needs): finding the optimum is the hard part, and CP-SAT's default of one search
+    # plus LNS finds it where two searches do not (J30, 11 hardest at 10 s: 7 vs 2 at the
+    # optimum) and proves the mid-hard ones no slower (9 that take 1-7 s: 1.2 vs 2.0 s CPU).
     return s
 
 

@@ -15,6 +15,7 @@ from ortools.sat.python import cp_model
 
 from sitetwin.solver.assign import Scheduled, changes_lower_bound
 from sitetwin.solver.bounds import EndSumBound, conflict_cliques, end_sum_bounds
+from sitetwin.solver.energy import EnergyBounds, energy_bounds
 from sitetwin.solver.instance import Instance, Mode
 from sitetwin.solver.objective import deviation, time_deviation
 from sitetwin.solver.symmetry import identical_copies
@@ -41,16 +42,18 @@ class Redundant:
 
     copies: tuple[tuple[str, ...], ...] = ()
     end_sums: tuple[EndSumBound, ...] = ()
+    energy: EnergyBounds = field(default_factory=EnergyBounds)
 
     @classmethod
-    def of(cls, inst: Instance, *, end_sums: bool = True) -> Redundant:
+    def of(cls, inst: Instance, *, end_sums: bool = True, energy: bool = False) -> Redundant:
         return cls(
             copies=tuple(tuple(c) for c in identical_copies(inst)),
             end_sums=tuple(end_sum_bounds(inst)) if end_sums else (),
+            energy=energy_bounds(inst) if energy else EnergyBounds(),
         )
 
     def with_end_sums(self, inst: Instance) -> Redundant:
-        return Redundant(self.copies, tuple(end_sum_bounds(inst)))
+        return Redundant(self.copies, tuple(end_sum_bounds(inst)), self.energy)
 
 
 @dataclass
@@ -107,6 +110,7 @@ class PooledModel:
             extra = redundant if redundant is not None else Redundant.of(inst)
             self._break_copy_symmetry(extra.copies)
             self._add_end_sum_bounds(extra.end_sums)
+            self._add_energy_bounds(extra.energy)
 
     # -- variables -------------------------------------------------------------------------
 
@@ -253,6 +257,16 @@ class PooledModel:
         """Redundant machine-relaxation bounds on sums of ends (see ``solver.bounds``)."""
         for b in bounds:
             self.model.add(cp_model.LinearExpr.sum([self.vars[t].end for t in b.tasks]) >= b.value)
+
+    def _add_energy_bounds(self, bounds: EnergyBounds) -> None:
+        """Redundant precedence-energy bounds on the makespan and starts (``solver.energy``)."""
+        m = self.model
+        for tid, tail in bounds.tails:
+            m.add(self.makespan >= self.vars[tid].end + tail)
+        for tid, value in bounds.starts:
+            m.add(self.vars[tid].start >= value)
+        if bounds.makespan_lb:
+            m.add(self.makespan >= bounds.makespan_lb)
 
     def _add_unit_assignment(self) -> None:
         """``one_per_robot`` projects: every robot of a task's team covers one capability unit.

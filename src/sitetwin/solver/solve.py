@@ -28,7 +28,7 @@ from sitetwin.solver.objective import (
 from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.pooled import PooledModel, Redundant
 from sitetwin.solver.result import ModelSize, Result, Status
-from sitetwin.solver.warmstart import warm_start
+from sitetwin.solver.warmstart import best_list_schedule, warm_start
 
 __all__ = ["evaluate", "prepare", "replan", "solve", "unstaffable"]
 
@@ -115,7 +115,7 @@ class _Solve:
         self.opt = inst.options
         self.clock = clock
         self.objective = IntegerObjective(self.opt)
-        self.for_makespan = Redundant.of(inst, end_sums=False)
+        self.for_makespan = Redundant.of(inst, end_sums=False, energy=self._makespan_only())
 
     def run(self) -> Result:
         # Phase 1: makespan alone. Fast, and its optimum is a valid bound for the full objective.
@@ -156,7 +156,13 @@ class _Solve:
 
     def _solver(self, limit: float) -> cp_model.CpSolver:
         """A solver tuned to this instance's size and conflict cliques."""
-        return new_solver(self.opt, limit, tasks=len(self.inst.tasks), cliques=self._cliques)
+        return new_solver(
+            self.opt,
+            limit,
+            tasks=len(self.inst.tasks),
+            cliques=self._cliques,
+            makespan_only=self._makespan_only(),
+        )
 
     @cached_property
     def redundant(self) -> Redundant:
@@ -235,9 +241,16 @@ class _Solve:
         )
 
     def _hint_previous(self, pm: PooledModel) -> None:
-        """The old plan, list-scheduled again in its order, as a starting point for a replan."""
+        """The old plan, list-scheduled again in its order, as a starting point for a replan;
+        for a makespan-only plan (RCPSP-like) the best of a few list schedules."""
         if self.inst.previous:
             pm.hint(warm_start(self.inst))
+        elif (
+            self._makespan_only()
+            and not self.inst.assignment  # robots are chosen in the model: no hint for them
+            and (plan := best_list_schedule(self.inst))
+        ):
+            pm.hint(plan)
 
     def _hint_from(self, pm: PooledModel, src: PooledModel, s: cp_model.CpSolver) -> None:
         for tid, tv in pm.vars.items():

@@ -10,12 +10,17 @@ time its pools, predecessors and conflicts allow, gives a complete feasible hint
 from __future__ import annotations
 
 import heapq
+import random
 from collections import defaultdict
+from collections.abc import Callable, Hashable, Mapping
 
 from sitetwin.solver.assign import Scheduled
-from sitetwin.solver.instance import Instance, Mode
+from sitetwin.solver.instance import Instance, Mode, topological_order
 
-__all__ = ["warm_start"]
+__all__ = ["best_list_schedule", "list_schedule", "warm_start"]
+
+RANDOM_PASSES = 8
+"""Randomised passes of ``best_list_schedule`` after its fixed priority rules."""
 
 
 class _Pools:
@@ -61,6 +66,14 @@ class _Pools:
 
 def warm_start(inst: Instance) -> list[Scheduled]:
     """Every free task placed in the old plan's start order (new tasks by their id)."""
+    rank = {tid: (p.start, tid) for tid, p in inst.previous.items()}
+    return list_schedule(inst, lambda tid: rank.get(tid, (inst.at, tid)))
+
+
+def list_schedule(inst: Instance, rank: Callable[[str], Hashable]) -> list[Scheduled]:
+    """Serial list scheduling: of the tasks whose predecessors are placed, the one of least
+    ``rank`` goes next, at the earliest time (and in the mode that ends earliest) its pools,
+    predecessors and conflicts allow."""
     pools = _Pools(inst)
     ends: dict[str, int] = {}
     spans: dict[str, tuple[int, int]] = {}
@@ -81,8 +94,7 @@ def warm_start(inst: Instance) -> list[Scheduled]:
     for t in inst.tasks.values():
         for p in t.after:
             succ[p].append(t.id)
-    rank = {tid: (p.start, tid) for tid, p in inst.previous.items()}
-    ready = [(rank.get(tid, (inst.at, tid)), tid) for tid, n in waiting.items() if n == 0]
+    ready = [(rank(tid), tid) for tid, n in waiting.items() if n == 0]
     heapq.heapify(ready)
     out: list[Scheduled] = []
     while ready:
@@ -96,8 +108,51 @@ def warm_start(inst: Instance) -> list[Scheduled]:
         for s in succ[tid]:
             waiting[s] -= 1
             if waiting[s] == 0:
-                heapq.heappush(ready, (rank.get(s, (inst.at, s)), s))
+                heapq.heappush(ready, (rank(s), s))
     return out
+
+
+def best_list_schedule(inst: Instance) -> list[Scheduled] | None:
+    """The shortest of several list schedules, as a hint for a makespan-only solve.
+
+    Priority rules known to do well on RCPSP (longest remaining path, most successors,
+    greatest rank positional weight, most remaining work), then randomised passes that
+    perturb the path rule. Deadlines are ignored: None when the best schedule misses one.
+    """
+    if inst.frozen or not inst.tasks:
+        return None
+    ids = list(inst.tasks)
+    shortest = {t: min(m.duration for m in inst.tasks[t].modes) for t in ids}
+    succs: dict[str, list[str]] = defaultdict(list)
+    for t in ids:
+        for p in inst.tasks[t].after:
+            if p in inst.tasks:
+                succs[p].append(t)
+    tail: dict[str, int] = {}
+    desc: dict[str, frozenset[str]] = {}
+    for t in reversed(topological_order(inst)):
+        tail[t] = shortest[t] + max((tail[s] for s in succs[t]), default=0)
+        desc[t] = frozenset(succs[t]).union(*(desc[s] for s in succs[t]))
+    work = {t: shortest[t] * max((m.size for m in inst.tasks[t].modes), default=0) for t in ids}
+    rules: list[Mapping[str, Hashable]] = [
+        {t: (-tail[t], t) for t in ids},
+        {t: (-len(desc[t]), -tail[t], t) for t in ids},
+        {t: (-(shortest[t] + sum(shortest[s] for s in succs[t])), -tail[t], t) for t in ids},
+        {t: (-(work[t] + sum(work[s] for s in desc[t])), -tail[t], t) for t in ids},
+    ]
+    rng = random.Random(0)
+    for _ in range(RANDOM_PASSES):
+        rules.append({t: (-tail[t] * rng.uniform(0.7, 1.3), t) for t in ids})
+    best: list[Scheduled] | None = None
+    for rule in rules:
+        plan = list_schedule(inst, rule.__getitem__)
+        if best is None or max(x.end for x in plan) < max(x.end for x in best):
+            best = plan
+    assert best is not None
+    deadlines = {t: d for t, d in ((t, inst.tasks[t].deadline) for t in ids) if d is not None}
+    if any(x.end > deadlines[x.id] for x in best if x.id in deadlines):
+        return None
+    return best
 
 
 def _place(
