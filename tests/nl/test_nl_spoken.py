@@ -95,6 +95,16 @@ CASES: list[tuple[str, list[Change]]] = [
     ),
     ("R7-1 is back, so we have our inspection robot again", [RobotUp(robot="R7-1")]),
     ("the inspection robot can't start before hour 2", [SetEarliestStart(task="T14", hours=2)]),
+    # formal: the fleet changed "by one"
+    (
+        "The number of robots equipped with a spray gun has been reduced by one.",
+        [RobotDown(robot="R6-1")],
+    ),
+    (
+        "The robots capable of lifting heavy loads with a precise gripper have been increased "
+        "by one unit.",
+        [RobotCount(robot_type="R2", delta=1)],
+    ),
     # non-native English about robots
     ("The robot which have the camera is broken since morning.", [RobotDown(robot="R7-1")]),
     ("We are have one cargo robot less today.", [RobotCount(robot_type="R1", delta=-1)]),
@@ -173,6 +183,16 @@ def test_spoken_and_written(text: str, expected: list[Change]) -> None:
 )
 def test_nothing_changes(text: str) -> None:
     assert interpret(text, case_study()).change_list == []
+
+
+def test_a_delivery_is_not_the_install_of_the_same_thing() -> None:
+    """ "The HVAC ducts' delivery": HVAC is only in the install's name, but a delivery is a
+    move; asked rather than read as the install."""
+    result = interpret(
+        "The HVAC ducts' delivery is expected 2 hours behind schedule.", case_study()
+    )
+    assert result.change_list == []
+    assert "T5" in result.questions[0].candidates
 
 
 def test_sound_alikes_need_a_number_beside_them() -> None:

@@ -55,10 +55,10 @@ _CLASSES: dict[str, str] = {
     "down": "down broken broke dead offline fault faulty failed failure lost fewer removed "
     "withdrawn out depot workshop repair maintenance battery flat died crashed unavailable "
     "missing gone calibration charging service servicing tyre tire puncture "
-    "decommissioned recalled leak leaking",
+    "decommissioned recalled leak leaking reduced decreased",
     "added": "more extra additional another new arrived arriving arrive added joined rented "
     "hired loan borrowed delivered commissioned coming got gets received showed plus augmented "
-    "reinforced expanded",
+    "reinforced expanded increased",
     "back": "back fixed repaired returned restored online operational again",
 }
 _NEGATION = re.compile(r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't)\b")
@@ -102,6 +102,7 @@ _WISH = re.compile(
     r"|could|should|would|hope|hoping|maybe|might|asked)\b"
 )
 _HERE = re.compile(r"\b(?:here|arrived|on\s+site|today|delivered|this\s+morning|just)\b")
+_BY_N = re.compile(rf"\bby\s+(?P<n>{NUMBER})(?:\s+(?:units?|robots?|bots?|machines?))?(?![\w-])")
 _UNITS_MORE = re.compile(
     rf"\b(?:by\s+)?(?P<n>{NUMBER})\s+(?:additional|extra|more|new|further)\s+"
     r"(?:units?|robots?|bots?|machines?)\b"
@@ -190,6 +191,15 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
         return [Cue(Kind.ROBOT_DOWN, start + m.start(), start + m.end())]
     if (m2 := _BACK_UP.search(body)) and "down" not in words:
         return [Cue(Kind.ROBOT_BACK, start + m2.start(), start + m2.end())]
+    if (
+        (by := _BY_N.search(body))
+        and "down" in words
+        and not _negated_before(text, start, by.start())
+    ):
+        n = parse_number(by.group("n"))  # "the number of sprayers has been reduced by one"
+        if n is not None and n >= 1 and n == int(n):
+            tok = words["down"][0]
+            return [Cue(Kind.ROBOT_DOWN, tok.start, tok.end, float(n))]
     if m3 := _FEWER.search(body):  # "we have two fewer sprayers"
         n = parse_number(m3.group("n"))
         if n is not None and n >= 1 and n == int(n):
@@ -203,7 +213,7 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
     if "added" in words and not (_WISH.search(body) and not _HERE.search(body)):
         tok = words["added"][0]
         if not _negated_before(text, start, tok.start):
-            more = _UNITS_MORE.search(body)  # "the fleet ... augmented by one additional unit"
+            more = _UNITS_MORE.search(body) or _BY_N.search(body)  # "augmented by one unit"
             n = parse_number(more.group("n")) if more else None
             value = float(n) if n is not None and n >= 1 and n == int(n) else None
             return [Cue(Kind.ROBOT_ADDED, tok.start, tok.end, value, strong=True)]

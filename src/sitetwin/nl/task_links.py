@@ -150,6 +150,7 @@ class TaskLinks(LinkIndex):
         full: list[tuple[int, str, bool]] = []
         exact: list[str] = []
         partial: list[tuple[float, str]] = []
+        verbs = cs & self.verb_canons
         for key, g in self._groups.items():
             variants = g.primary if tier == "primary" else g.secondary
             best_missing: int | None = None
@@ -158,7 +159,10 @@ class TaskLinks(LinkIndex):
                 kv = set(v)
                 if not (cs & kv) - GENERIC:
                     continue
-                cover = max(cover, sum(self._weight.get(c, 1.0) for c in cs & kv))
+                said = sum(self._weight.get(c, 1.0) for c in cs & kv)
+                if verbs and kv & self.verb_canons and not verbs & kv:
+                    said /= 2  # "the HVAC ducts' delivery" is a move, not the install
+                cover = max(cover, said)
                 if cs <= kv:
                     missing = len(kv - cs - GENERIC)
                     if (cs - GENERIC) == (kv - GENERIC):
