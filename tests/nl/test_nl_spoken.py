@@ -179,6 +179,9 @@ def test_spoken_and_written(text: str, expected: list[Change]) -> None:
         "please keep the welfare cabin tidy - 15 people on site today",
         "we won the bid, too bad about the rain",
         "I ate lunch at our site office",
+        "R2-1 firmware update at 10:00, back at 10:20, no impact.",
+        "Drilling: 20 holes, each takes 2 minutes.",
+        "the windows take 5 minutes per pane",
     ],
 )
 def test_nothing_changes(text: str) -> None:

@@ -32,7 +32,7 @@ from sitetwin.nl.numbers import (
 )
 from sitetwin.nl.text import Token, stem, tokenize
 
-__all__ = ["fallback_cues", "fallback_words"]
+__all__ = ["fallback_cues", "fallback_words", "per_item"]
 
 _CLASSES: dict[str, str] = {
     "delay": "late later delay delayed behind postpone postponed push pushed slip slipped "
@@ -296,6 +296,18 @@ def _time_cues(
     return [] if kind is None else [Cue(kind, time.start(), time.end(), value)]
 
 
+_EACH_BEFORE = re.compile(r"\b\d+\s+[a-z]+,?\s+(?:each|every\s+one)\s+(?:\w+\s+)?$")
+_EACH_AFTER = re.compile(r"\s*per\s+(?!hour|set\b|sets\b|task\b|job\b)[a-z]+\b")
+
+
+def per_item(text: str, start: int, end: int) -> bool:
+    """An amount said per piece ("20 holes, each takes 2 minutes", "5 min per pane"): not
+    the length of the task (but "X and Y take 3 hours each" is each task's)."""
+    return bool(
+        _EACH_BEFORE.search(text, max(0, start - 30), start) or _EACH_AFTER.match(text, end)
+    )
+
+
 def _duration_cues(
     text: str,
     start: int,
@@ -310,7 +322,7 @@ def _duration_cues(
             chosen = m
             break
     d = parse_duration(chosen.group())
-    if d is None or d.hours <= 0:
+    if d is None or d.hours <= 0 or per_item(text, chosen.start(), chosen.end()):
         return []
     s, e = chosen.start(), chosen.end()
     sign = _PLUS.search(text[start:s])

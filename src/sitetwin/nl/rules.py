@@ -32,7 +32,7 @@ from sitetwin.domain.models import Project
 from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
-from sitetwin.nl.fallback import fallback_cues
+from sitetwin.nl.fallback import fallback_cues, per_item
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.model import About, Clarification, Interpretation
@@ -212,6 +212,20 @@ _SELF_FIX = re.compile(
 """Between a thing said and the one meant instead: "the painting, no sorry, the inspection"."""
 
 
+_NO_IMPACT = re.compile(
+    r"\bno\s+(?:impact|change|changes|effect|downtime)\b|\bnothing\s+changes\b"
+    r"|\b(?:doesn't|does\s+not|won't|will\s+not)\s+(?:affect|change)\s+(?:the\s+)?(?:plan|schedule)"
+)
+
+
+def _back(item: Draft | Clarification) -> bool:
+    """A robot said to be back (up again, or one more of its type)."""
+    if not isinstance(item, Draft):
+        return False
+    c = item.change
+    return isinstance(c, RobotUp) or (isinstance(c, RobotCount) and c.delta > 0)
+
+
 _TOOL = re.compile(r"\b(?:with|using|via|by|thanks\s+to)\s+(?:the|a|an|our|its|their)?\s*$")
 _GAPPED = (
     rf"\band\s+(?:the\s+)?(?:[a-z][a-z'-]*\s+){{1,5}}?(?:by|for)\s+(?P<v>{DURATION})"
@@ -325,6 +339,7 @@ class _Reader:
     def run(self) -> None:
         clauses = split_clauses(self.text)
         asking = {c.sentence for c in clauses if _REQUEST_IF.search(c.text)}
+        quiet = {c.sentence for c in clauses if _NO_IMPACT.search(c.text)}
         views = [self._view(c, c.sentence in asking) for c in clauses]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
@@ -341,6 +356,8 @@ class _Reader:
                     for d in self.out[before:]
                     if not (isinstance(d, Draft) and self._about(d.change) in said)
                 ]
+            if view.clause.sentence in quiet:  # "R2-1 update at 10:00, back at 10:20, no impact"
+                self.out[before:] = [d for d in self.out[before:] if not _back(d)]
             said = {self._about(d.change) for d in self.out[before:] if isinstance(d, Draft)}
             last = self._last or last
             history.extend(view.tasks)
@@ -621,6 +638,7 @@ class _Reader:
             if (robots or c.kind not in _ROBOT_KINDS) and (not c.weak or self._directive(clause))
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
+        cues = [c for c in cues if not self._per_item(c)]
         tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
         robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
@@ -634,6 +652,10 @@ class _Reader:
         skipped = (asked and not _POLITE.search(body)) or supposed
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         return _ClauseView(clause, tasks, robots, cues, skipped)
+
+    def _per_item(self, cue: Cue) -> bool:
+        """ "20 holes, each takes 2 minutes", "3 min per window": not the task's length."""
+        return _FAMILY.get(cue.kind) == "duration" and per_item(self.text, cue.start, cue.end)
 
     def _robots_as_tasks(
         self, robots: list[RobotMention], tasks: list[TaskMention]
