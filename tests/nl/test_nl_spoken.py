@@ -122,6 +122,10 @@ CASES: list[tuple[str, list[Change]]] = [
         [ShiftStart(task="T6", hours=0.75), ShiftStart(task="T12", hours=0.5)],
     ),
     ("the drilling takes 1.5 now", [SetDuration(task="T6", hours=1.5)]),
+    ("glass delivry +45", [ShiftStart(task="T3", hours=0.75)]),
+    # texting spellings
+    ("drilling is 30min behnd", [ShiftStart(task="T6", hours=0.5)]),
+    ("paintng cant start b4 hr 5", [SetEarliestStart(task="T13", hours=5)]),
     ("the wiring needs 2 hours 15 because of extra loops", [SetDuration(task="T12", hours=2.25)]),
     ("the inspection will need a full hour", [SetDuration(task="T14", hours=1)]),
     ("the wiring will take 1 hour and half", [SetDuration(task="T12", hours=1.5)]),
@@ -182,6 +186,7 @@ def test_spoken_and_written(text: str, expected: list[Change]) -> None:
         "R2-1 firmware update at 10:00, back at 10:20, no impact.",
         "Drilling: 20 holes, each takes 2 minutes.",
         "the windows take 5 minutes per pane",
+        "call me on +44 7700 900123",
     ],
 )
 def test_nothing_changes(text: str) -> None:

@@ -2,10 +2,11 @@
 
 Speech-to-text writes what it heard: *our* for *hour*, *ours* for *hours*, *won* / *too* /
 *ate* for *one* / *two* / *eight* beside an hour word (*to* / *for* only before *ours*),
-*h vac* for *HVAC*. Each is an ordinary English word, so typo
-repair cannot tell; the words around it can. *our* is *hour* after a number or article
-("one our", "half an our") or before a number that ends the phrase ("by our ten", "not
-before our 3", but not "our two cranes"); *ours* is *hours* after a number.
+*h vac* for *HVAC*; texting has its own spellings ("bk", "l8r", "hr 5", "wait 4 drilling").
+Each is an ordinary English word, so typo repair cannot tell; the words around it can.
+*our* is *hour* after a number or article ("one our", "half an our") or before a number
+that ends the phrase ("by our ten", "not before our 3", but not "our two cranes"); *ours*
+is *hours* after a number.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ def _number(word: str | None) -> bool:
     return word is not None and (word in _NUMBER_WORDS or word[0].isdigit())
 
 
+_TEXTING = {"bk": "back", "bhnd": "behind", "behnd": "behind", "l8": "late", "l8r": "later"}
+"""Texting spellings that mean one word only."""
 _HOUR_WORDS = frozenset({"our", "ours", "hour", "hours", "hrs", "minutes", "mins", "minute"})
 _NUMBER_SOUNDS = {"won": "one", "too": "two", "to": "two", "for": "four", "ate": "eight"}
 
@@ -69,6 +72,12 @@ def sound_alikes(text: str) -> list[tuple[int, int, str]]:
             out.append((s, e, "hour"))
         elif w == "ours" and _number(prev):
             out.append((s, e, "hours"))
+        elif w in _TEXTING:
+            out.append((s, e, _TEXTING[w]))
+        elif w == "hr" and nxt is not None and nxt[0].isdigit() and prev != nxt:  # "by hr 5"
+            out.append((s, e, "hour"))
+        elif w == "4" and prev in ("wait", "waits", "waiting"):  # "must wait 4 drilling"
+            out.append((s, e, "for"))
         elif w == "h" and nxt == "vac" and words[i + 1][0] == e + 1:
             out.append((s, words[i + 1][1], "hvac"))
     return sorted(out)

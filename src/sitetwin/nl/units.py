@@ -23,6 +23,10 @@ _AFTER = re.compile(
     rf"(?P<n>{NUMBER})(?!\.?\d)(?=\s*(?:$|[,.;!)]|too\b|as\s+well\b|also\b|and\b|so\b|but\b))"
 )
 _SMALLEST = 10
+_SIGNED = re.compile(
+    r"(?<![\w.])[+-](?P<n>\d{2,3})(?=\s*(?:$|[,.;!)]|and\b|late\b|early\b|start\b|delay\b))"
+)
+"""A sign on a bare number is a shift in minutes: "glass delivery +45"."""
 _TAKES = re.compile(
     r"\b(?:take|takes|taking|need|needs|lasts?|is\s+now|now)\s+(?P<n>\d{1,2}(?:\.\d+)?)(?!\.?\d)"
     r"(?=\s*(?:$|[,.;!)]|and\b|now\b|instead\b|today\b))"
@@ -33,7 +37,7 @@ _TAKES = re.compile(
 def implied_minutes(text: str) -> list[tuple[int, int, str]]:
     """``(end, end, unit)`` after each bare number of ``text`` whose unit goes unsaid."""
     out: list[tuple[int, int, str]] = []
-    for rx in (_BEFORE, _AFTER):
+    for rx in (_BEFORE, _AFTER, _SIGNED):
         for m in rx.finditer(text):
             n = parse_number(m.group("n"))
             if n is not None and n >= _SMALLEST and n == int(n):
