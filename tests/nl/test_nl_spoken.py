@@ -109,6 +109,14 @@ CASES: list[tuple[str, list[Change]]] = [
     ("The robot which have the camera is broken since morning.", [RobotDown(robot="R7-1")]),
     ("We are have one cargo robot less today.", [RobotCount(robot_type="R1", delta=-1)]),
     (
+        "The robot with fine movement and a precise gripper, which is also strong, is now offline.",
+        [RobotCount(robot_type="R2", delta=-1)],
+    ),
+    (
+        "Two robots that transport cargo are back in service after maintenance.",
+        [RobotCount(robot_type="R1", delta=2)],
+    ),
+    (
         "don't run the sprayer at the same time as the drilling",
         [AddConflict(tasks=("T13", "T6"))],
     ),

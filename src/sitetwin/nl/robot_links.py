@@ -27,7 +27,11 @@ _COUNT_BEFORE = re.compile(
 
 
 _RELATIVE = frozenset({"which", "that", "who"})
-_HAVE = frozenset({"has", "have", "had", "carries", "carry", "uses", "use"})
+_HAVE = frozenset(
+    {"has", "have", "had", "is", "are", "can", "carries", "carry", "uses", "use", "handles"}
+    | {"handle", "transport", "transports", "moves", "move", "sprays", "spray"}
+)
+"""After "which" / "that": the robot's description goes on ("that transport cargo")."""
 _PUNCT = re.compile(r"[,;:]|\s-+\s")
 
 
