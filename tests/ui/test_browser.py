@@ -146,7 +146,12 @@ def test_a_typed_update_is_previewed_then_confirmed_into_a_new_plan(
     heading = page.wait_for_selector(f'.gantt-heading[data-version="{before + 1}"]', timeout=20_000)
     assert heading is not None
     assert f"What moved from v{before} to v{before + 1}" in page.inner_text("#gantt-body")
-    assert page.locator("#gantt-version option", has_text=f"v{before + 1}").count() >= 1
+    # the version pickers are their own live panel, refreshed on the same event
+    wait_for(
+        lambda: page.locator("#gantt-version option", has_text=f"v{before + 1}").count() or None,
+        20,
+        "the version picker to offer the new version",
+    )
     w.shot("gantt-after-confirm")
 
 

@@ -9,6 +9,8 @@ import threading
 from collections.abc import Sequence
 from pathlib import Path
 
+import pytest
+
 from sitetwin.fleet.vda5050.emulator import EmulatedVehicle, EmulatorOptions, run_emulator
 from sitetwin.fleet.vda5050.link import Link, Will
 from vda5050.bus import Broker, new_interface, settle, write_fleet
@@ -16,8 +18,20 @@ from vda5050.bus import Broker, new_interface, settle, write_fleet
 N = 5
 
 
+_EARLIER: set[str] = set()
+
+
 def paho_threads() -> list[str]:
-    return [t.name for t in threading.enumerate() if t.name.startswith("paho-mqtt-client-")]
+    """paho network threads started since the test began (``_EARLIER`` holds those an
+    earlier test in this process left winding down, which are not this test's)."""
+    names = [t.name for t in threading.enumerate() if t.name.startswith("paho-mqtt-client-")]
+    return [n for n in names if n not in _EARLIER]
+
+
+@pytest.fixture(autouse=True)
+def _earlier_threads() -> None:
+    _EARLIER.clear()
+    _EARLIER.update(t.name for t in threading.enumerate() if t.name.startswith("paho-mqtt-"))
 
 
 def test_loop_driven_links_share_the_loop_reconnect_and_leave_their_wills(bus: Broker) -> None:
