@@ -120,3 +120,42 @@ def facade() -> Project:
         },
         fleet={"NB": 2, "TL": 2, "SR": 1, "WR": 1, "DR": 1, "CT": 2},
     )
+
+
+def fitout() -> Project:
+    """A fourth trade, interior fit-out: plumbing, tiling and ceilings, with a pressure test."""
+    return Project(
+        name="Interior fit-out",
+        capabilities={
+            "pipe_tool": "Pipe press tool",
+            "tile_head": "Tile placing head",
+            "lift_platform": "Scissor lift platform",
+            "pressure_gauge": "Pressure test gauge",
+            "cart": "Material cart",
+        },
+        robot_types={
+            "PF": RobotType(name="Pipe fitter", capabilities=["pipe_tool"]),
+            "TR": RobotType(name="Tiling robot", capabilities=["tile_head"]),
+            "CL": RobotType(name="Ceiling lifter", capabilities=["lift_platform"]),
+            "PT": RobotType(name="Test rig", capabilities=["pressure_gauge"]),
+            "CT": RobotType(name="Cart", capabilities=["cart"]),
+        },
+        tasks={
+            "P1": Task(name="Deliver Copper Pipes", duration_hours=0.5, requires=["cart"]),
+            "P2": Task(
+                name="Install Plumbing", duration_hours=3, requires=["pipe_tool"], after=["P1"]
+            ),
+            "P3": Task(
+                name="Pressure Test Plumbing",
+                duration_hours=1,
+                requires=["pressure_gauge"],
+                after=["P2"],
+            ),
+            "P4": Task(name="Deliver Floor Tiles", duration_hours=0.5, requires=["cart"]),
+            "P5": Task(
+                name="Lay Floor Tiles", duration_hours=4, requires=["tile_head"], after=["P3", "P4"]
+            ),
+            "P6": Task(name="Install Ceiling Panels", duration_hours=2, requires=["lift_platform"]),
+        },
+        fleet={"PF": 2, "TR": 2, "CL": 1, "PT": 1, "CT": 2},
+    )

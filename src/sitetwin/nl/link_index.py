@@ -107,6 +107,10 @@ class LinkIndex:
                 vocab_surfaces.setdefault(word, canon(word))
         self._surfaces = vocab_surfaces
         self._surface_list = sorted(vocab_surfaces)
+        self._task_names = sorted(
+            (w, canon(w)) for g in self._groups.values() for w in g.surfaces if len(w) >= 6
+        )
+        """Task words as written, for abbreviations of them ("insp", "elec")."""
         self._vocab = frozenset(vocab_surfaces.values()) | self._task_vocab | self._robot_vocab
 
     # ----------------------------------------------------------------------------- index
@@ -277,12 +281,22 @@ class LinkIndex:
             return known, 1.0
         if len(w) < 4 or w in NOT_TYPOS:
             return None
+        if short := self._abbreviation(w):
+            return short, 0.9
         hit = process.extractOne(
             w, self._surface_list, scorer=fuzz.ratio, score_cutoff=_FUZZY_CUTOFF
         )
         if hit is None or hit[0][0] != w[0]:
             return None
         return self._known(hit[0]) or (self._surfaces[hit[0]],), round(hit[1] / 100, 3)
+
+    def _abbreviation(self, w: str) -> tuple[str, ...]:
+        """ "insp", "elec", "struct": the start of one task word (two or more letters
+        short of it), and of no other."""
+        found = {
+            c for name, c in self._task_names if name.startswith(w) and len(name) >= len(w) + 2
+        }
+        return (found.pop(),) if len(found) == 1 else ()
 
     def _words_in(
         self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]

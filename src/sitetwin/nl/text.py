@@ -130,6 +130,8 @@ _TASK_SYNONYMS: dict[str, tuple[str, ...]] = {
     "electrical": ("electric", "electrics"),
     "inspect": ("inspection", "survey", "walkthrough", "walkthru", "walkround"),
     "paint": ("painting", "painter", "coating", "coat"),
+    "structural": ("support", "supports"),
+    "material": ("mat", "mats", "matl", "matls"),
 }
 
 
