@@ -71,6 +71,33 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
     ("fitout", "ceil panels 2.5h, bigger room", [dur("P6", 2.5)]),
     ("fitout", "Cheers mate, tiles are 30 min late", [shift("P4", 0.5)]),
     ("facade", "scaff insp by hr 3 please", [SetDeadline(task="F6", hours=3)]),
+    # --- a line is a turn: chat threads and logs, values corrected or confirmed later
+    (
+        "case",
+        "Raj: painting 1h30 today\nKim: you sure? that's a lot\nRaj: yes, sprayer is slow",
+        [dur("T13", 1.5)],
+    ),
+    (
+        "masonry",
+        "Ali: bricks 1h late\nBo: supplier rang, only 30 min late now\nAli: ok noted",
+        [shift("M1", 0.5)],
+    ),
+    (
+        "fitout",
+        "> plumbing install takes 3h\nWe know more now: plumbing install 4h, tiles 1h late.",
+        [dur("P2", 4), shift("P4", 1)],
+    ),
+    (
+        "facade",
+        "Roof battens take 3h. Sealing the facade joints takes 2h. As mentioned, the battens "
+        "take 3h.",
+        [dur("F2", 3), dur("F4", 2)],
+    ),
+    (
+        "case",
+        "Lee: wiring 2.5h\nAmy: and drilling 45 min\nLee: ok final: wiring 2.5h, drilling 45 min",
+        [dur("T12", 2.5), dur("T6", 0.75)],
+    ),
 ]
 
 

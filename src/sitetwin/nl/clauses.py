@@ -22,8 +22,12 @@ _CONNECTORS = (
     # "X - and Y": a spaced dash before a conjunction ("drilling - 45 min" is one clause)
     r"|\s-+\s+(?:and|also|plus|but|then|so)\b"
 )
-_LINE = r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
-"""A blank line, or a line break before a list item: emails and lists are made of them."""
+_LINE = (
+    r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
+    r"|(?<![,&+/(-])(?<!\band)(?<!\bor)(?<!\bthe)(?<!\bto)(?<!\bof)\n\s*"
+)
+"""A blank line, a line break before a list item, or one after a line that does not run on
+(chat turns, log lines, notes): a line says its own thing unless it ends mid-phrase."""
 _SPLIT_RE = re.compile(
     rf"(?P<end>{_SENTENCE_END}|{_LINE})|(?P<semi>;(?=\s|$))|(?P<conn>{_CONNECTORS})"
 )

@@ -123,6 +123,12 @@ _RESTATED = (
 )
 _REPORTED = re.compile(r"\bi\s+(?:wrote|said|mentioned|told\s+you|reported)\s+(?:that\s+)?")
 """The amount meant, after one said wrongly: "I said hour 8 - it's hour 9"."""
+_RECAP = re.compile(
+    r"\b(?:remind(?:er)?|repeat(?:ed|ing|s)?|reiterat\w*|recap|as\s+(?:i\s+|we\s+)?"
+    r"(?:mentioned|noted|said|stated|reported)|to\s+confirm"
+    r"|confirm(?:ed|s|ing)|final|locking\s+in|lock\s+in|to\s+sum\s+up|summary|once\s+more)\b"
+)
+"""A sentence that says again what the message said: its changes are not new ones."""
 _SO = re.compile(
     r"^\W*(?:so|which\s+means|that\s+means|meaning|i\.e\.|thus|hence|therefore"
     r"|as\s+a\s+result)\b"
@@ -1117,23 +1123,71 @@ class _Reader:
         return True
 
     def result(self, backend: str) -> Interpretation:
-        return settle(self.original, self.project, backend, _once(self.out))
+        return settle(self.original, self.project, backend, _once(self.out, self._recaps()))
+
+    def _recaps(self) -> list[tuple[int, int]]:
+        """Sentences that say again what was said ("as mentioned", "to confirm", "final:")."""
+        sentences: dict[int, list[Clause]] = {}
+        for c in split_clauses(self.text):
+            sentences.setdefault(c.sentence, []).append(c)
+        out: list[tuple[int, int]] = []
+        for clauses in sentences.values():
+            s, e = clauses[0].start, clauses[-1].end
+            if _RECAP.search(self.text, s, e):
+                out.append(self._repaired.span(s, e))
+        return out
 
 
-def _once(items: list[Draft | Clarification]) -> list[Draft | Clarification]:
-    """A change read twice from overlapping words (two readings of one phrase) is one."""
+def _once(
+    items: list[Draft | Clarification], recaps: Sequence[tuple[int, int]] = ()
+) -> list[Draft | Clarification]:
+    """Each change once, as last said: a change read twice from one phrase, or said again
+    where the text says it repeats itself (``recaps``: "as mentioned", "a reminder", "ok
+    final: ..."), is one; a task's amount said again with another value ("frames 2h late ...
+    only 1h late now") is the later one. A repeat not marked as one counts twice, as in the
+    paper's narratives; robot counts add up."""
     out: list[Draft | Clarification] = []
     for item in items:
-        if isinstance(item, Draft) and any(
-            isinstance(d, Draft)
-            and _same(d.change) == _same(item.change)
-            and d.span[0] < item.span[1]
-            and item.span[0] < d.span[1]
-            for d in out
-        ):
-            continue
+        if isinstance(item, Draft):
+            key = _amount_of(item.change)
+            adds = isinstance(item.change, RobotCount)
+            out = [
+                d
+                for d in out
+                if not (
+                    isinstance(d, Draft)
+                    and (
+                        (
+                            _same(d.change) == _same(item.change)
+                            and not adds
+                            and (_overlap(d, item) or _inside(item, recaps))
+                        )
+                        or (
+                            key is not None
+                            and _amount_of(d.change) == key
+                            and _same(d.change) != _same(item.change)
+                        )
+                        or (adds and d.change == item.change and _overlap(d, item))
+                    )
+                )
+            ]
         out.append(item)
     return out
+
+
+def _inside(d: Draft, spans: Sequence[tuple[int, int]]) -> bool:
+    return any(s <= d.span[0] and d.span[1] <= e for s, e in spans)
+
+
+def _overlap(a: Draft, b: Draft) -> bool:
+    return a.span[0] < b.span[1] and b.span[0] < a.span[1]
+
+
+def _amount_of(change: Change) -> tuple[str, ...] | None:
+    """What a change sets an amount of (a task's length, delay, earliest start, deadline)."""
+    if isinstance(change, SetDuration | ShiftStart | SetEarliestStart | SetDeadline):
+        return _subject_of(change)
+    return None
 
 
 def interpret_rules(text: str, project: Project) -> Interpretation:
