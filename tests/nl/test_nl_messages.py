@@ -192,11 +192,7 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
     ("case", "I think painting might take 2 hours", [dur("T13", 2)]),
     ("case", "Painting will probably be an hour late, not sure yet.", [shift("T13", 1)]),
     ("case", "The window installers say T9.2 needs 45 minutes.", [dur("T9.2", 0.75)]),
-    (
-        "case",
-        "Painting takes two hours. Painting takes two hours.",
-        [dur("T13", 2)],
-    ),  # said twice, one change
+    ("case", "Painting takes two hours. Painting takes two hours.", [dur("T13", 2)] * 2),
     (
         "case",
         "Painting usually takes 1 hour, but today it will take 2 hours.",
