@@ -173,6 +173,13 @@ def new_solver(
     # proof needs): finding the optimum is the hard part, and CP-SAT's default of one search
     # plus LNS finds it where two searches do not (J30, 11 hardest at 10 s: 7 vs 2 at the
     # optimum) and proves the mid-hard ones no slower (9 that take 1-7 s: 1.2 vs 2.0 s CPU).
+    # The one search follows the model's strategy (earliest start first, see
+    # ``PooledModel.branch_on_starts``): with learned clauses that is a schedule-building
+    # search, which proves where CP-SAT's own heuristics wander (MSPSP, the 9 of 1a/2c
+    # missed at 10 s: 8 at the optimum and 6 proven, against 1 and 0).
+    if options.workers == 2 and makespan_only:
+        s.parameters.subsolvers.append("fixed")
+        s.parameters.num_full_subsolvers = 1
     return s
 
 

@@ -19,6 +19,7 @@ from sitetwin.solver.energy import EnergyBounds, energy_bounds
 from sitetwin.solver.instance import Instance, Mode
 from sitetwin.solver.objective import deviation, time_deviation
 from sitetwin.solver.symmetry import identical_copies
+from sitetwin.solver.unitlist import UnitPlacement
 
 __all__ = ["PooledModel", "Redundant"]
 
@@ -102,6 +103,8 @@ class PooledModel:
         self._add_conflicts()
         self._add_makespan()
         self.robot_choice: dict[tuple[str, str], cp_model.IntVar] = {}
+        self.unit_choice: dict[tuple[str, str, str], cp_model.IntVar] = {}
+        """``one_per_robot`` only: (task, robot, capability) -> the robot covers that unit."""
         if inst.assignment:
             self._add_unit_assignment()
         elif inst.previous and robots:
@@ -294,6 +297,7 @@ class PooledModel:
                     zs = [m.new_bool_var(f"unit[{tid},{r},{c}]") for c in skills]
                     for c, z in zip(skills, zs, strict=True):
                         units[c].append(z)
+                        self.unit_choice[tid, r, c] = z
                     m.add(cp_model.LinearExpr.sum(zs) == y)
                     iv = m.new_optional_interval_var(tv.start, tv.size, tv.end, y, f"on[{tid},{r}]")
                     per_robot.setdefault(r, []).append(iv)
@@ -346,6 +350,36 @@ class PooledModel:
                     m.add_hint(lit, mode == x.mode)
         frozen = [f.end for f in self.inst.frozen.values()]
         m.add_hint(self.makespan, max([latest, *frozen]))
+
+    def branch_on_starts(self) -> None:
+        """Search by fixing the task with the earliest possible start at that start first.
+
+        A decision strategy only (no constraint): CP-SAT's ``fixed`` search follows it and
+        branches on the rest as usual once every start is fixed.
+        """
+        starts = [tv.start for tid, tv in self.vars.items() if tid in self.inst.tasks]
+        self.model.add_decision_strategy(
+            [v for v in starts if isinstance(v, cp_model.IntVar)],
+            cp_model.CHOOSE_LOWEST_MIN,
+            cp_model.SELECT_MIN_VALUE,
+        )
+
+    def hint_units(self, placements: Iterable[UnitPlacement]) -> None:
+        """A robot-by-robot schedule as the hint: times, robots and the unit each covers."""
+        m, latest = self.model, 0
+        covers: set[tuple[str, str, str]] = set()
+        for x in placements:
+            tv = self.vars[x.id]
+            latest = max(latest, x.end)
+            for var, value in ((tv.start, x.start), (tv.end, x.end)):
+                if isinstance(var, cp_model.IntVar):
+                    m.add_hint(var, value)
+            covers |= {(x.id, r, c) for r, c in x.units}
+        for (tid, r, c), z in self.unit_choice.items():
+            m.add_hint(z, (tid, r, c) in covers)
+        for (tid, r), y in self.robot_choice.items():
+            m.add_hint(y, any((tid, r, c) in covers for c in self.inst.project.tasks[tid].requires))
+        m.add_hint(self.makespan, latest)
 
     # -- objective -------------------------------------------------------------------------
 

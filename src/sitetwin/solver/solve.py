@@ -28,6 +28,7 @@ from sitetwin.solver.objective import (
 from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.pooled import PooledModel, Redundant
 from sitetwin.solver.result import ModelSize, Result, Status
+from sitetwin.solver.unitlist import best_unit_schedule
 from sitetwin.solver.warmstart import best_list_schedule, warm_start
 
 __all__ = ["evaluate", "prepare", "replan", "solve", "unstaffable"]
@@ -122,6 +123,8 @@ class _Solve:
         first = PooledModel(self.inst, redundant=self.for_makespan)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
+        if self._makespan_only():
+            first.branch_on_starts()
         s1 = self._solver(self._first_phase_limit())
         st1 = s1.solve(first.model)
         if st1 == cp_model.INFEASIBLE:
@@ -242,14 +245,16 @@ class _Solve:
 
     def _hint_previous(self, pm: PooledModel) -> None:
         """The old plan, list-scheduled again in its order, as a starting point for a replan;
-        for a makespan-only plan (RCPSP-like) the best of a few list schedules."""
+        for a makespan-only plan (RCPSP-like) the best of a few list schedules, robot by
+        robot on ``one_per_robot`` instances (MSPSP-like)."""
         if self.inst.previous:
             pm.hint(warm_start(self.inst))
-        elif (
-            self._makespan_only()
-            and not self.inst.assignment  # robots are chosen in the model: no hint for them
-            and (plan := best_list_schedule(self.inst))
-        ):
+        elif not self._makespan_only():
+            return
+        elif self.inst.assignment:  # robots are chosen in the model: hint them too
+            if placements := best_unit_schedule(self.inst):
+                pm.hint_units(placements)
+        elif plan := best_list_schedule(self.inst):
             pm.hint(plan)
 
     def _hint_from(self, pm: PooledModel, src: PooledModel, s: cp_model.CpSolver) -> None:

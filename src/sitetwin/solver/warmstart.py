@@ -10,17 +10,14 @@ time its pools, predecessors and conflicts allow, gives a complete feasible hint
 from __future__ import annotations
 
 import heapq
-import random
 from collections import defaultdict
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Hashable
 
 from sitetwin.solver.assign import Scheduled
-from sitetwin.solver.instance import Instance, Mode, topological_order
+from sitetwin.solver.instance import Instance, Mode
+from sitetwin.solver.priorities import best_of
 
 __all__ = ["best_list_schedule", "list_schedule", "warm_start"]
-
-RANDOM_PASSES = 8
-"""Randomised passes of ``best_list_schedule`` after its fixed priority rules."""
 
 
 class _Pools:
@@ -115,44 +112,17 @@ def list_schedule(inst: Instance, rank: Callable[[str], Hashable]) -> list[Sched
 def best_list_schedule(inst: Instance) -> list[Scheduled] | None:
     """The shortest of several list schedules, as a hint for a makespan-only solve.
 
-    Priority rules known to do well on RCPSP (longest remaining path, most successors,
-    greatest rank positional weight, most remaining work), then randomised passes that
-    perturb the path rule. Deadlines are ignored: None when the best schedule misses one.
+    Priority rules known to do well on RCPSP, each schedule improved forward-backward
+    (``solver.priorities``). Deadlines are ignored: None when the best schedule misses one.
     """
     if inst.frozen or not inst.tasks:
         return None
-    ids = list(inst.tasks)
-    shortest = {t: min(m.duration for m in inst.tasks[t].modes) for t in ids}
-    succs: dict[str, list[str]] = defaultdict(list)
-    for t in ids:
-        for p in inst.tasks[t].after:
-            if p in inst.tasks:
-                succs[p].append(t)
-    tail: dict[str, int] = {}
-    desc: dict[str, frozenset[str]] = {}
-    for t in reversed(topological_order(inst)):
-        tail[t] = shortest[t] + max((tail[s] for s in succs[t]), default=0)
-        desc[t] = frozenset(succs[t]).union(*(desc[s] for s in succs[t]))
-    work = {t: shortest[t] * max((m.size for m in inst.tasks[t].modes), default=0) for t in ids}
-    rules: list[Mapping[str, Hashable]] = [
-        {t: (-tail[t], t) for t in ids},
-        {t: (-len(desc[t]), -tail[t], t) for t in ids},
-        {t: (-(shortest[t] + sum(shortest[s] for s in succs[t])), -tail[t], t) for t in ids},
-        {t: (-(work[t] + sum(work[s] for s in desc[t])), -tail[t], t) for t in ids},
-    ]
-    rng = random.Random(0)
-    for _ in range(RANDOM_PASSES):
-        rules.append({t: (-tail[t] * rng.uniform(0.7, 1.3), t) for t in ids})
-    best: list[Scheduled] | None = None
-    for rule in rules:
-        plan = list_schedule(inst, rule.__getitem__)
-        if best is None or max(x.end for x in plan) < max(x.end for x in best):
-            best = plan
-    assert best is not None
-    deadlines = {t: d for t, d in ((t, inst.tasks[t].deadline) for t in ids) if d is not None}
-    if any(x.end > deadlines[x.id] for x in best if x.id in deadlines):
+    best = best_of(inst, list_schedule)
+    if best is None:
         return None
-    return best
+    if any(x.end > d for x in best if (d := inst.tasks[x.id].deadline) is not None):
+        return None
+    return list(best)
 
 
 def _place(
