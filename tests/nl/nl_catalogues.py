@@ -159,3 +159,10 @@ def fitout() -> Project:
         },
         fleet={"PF": 2, "TR": 2, "CL": 1, "PT": 1, "CT": 2},
     )
+
+
+def fitout_two_floors() -> Project:
+    """The fit-out with its tiling done on two floors (P4/P5 copied: P4.2, P5.2)."""
+    base = fitout()
+    groups = [["P1", "P2", "P3", "P6"], ["P4", "P5"]]
+    return copy_groups(base, groups, [1, 2], base.fleet or {}, name="Fit-out, two floors")

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import pytest
-from nl_catalogues import big_fleet, case_study, facade, fitout, masonry
+from nl_catalogues import big_fleet, case_study, facade, fitout, fitout_two_floors, masonry
 
 from sitetwin.changes import (
     AddConflict,
@@ -31,6 +31,7 @@ PROJECTS: dict[str, Callable[[], Project]] = {
     "masonry": masonry,
     "facade": facade,
     "fitout": fitout,
+    "floors": fitout_two_floors,
 }
 
 
@@ -98,6 +99,22 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "Lee: wiring 2.5h\nAmy: and drilling 45 min\nLee: ok final: wiring 2.5h, drilling 45 min",
         [dur("T12", 2.5), dur("T6", 0.75)],
     ),
+    # --- ordinal sets: "second", "2nd set", "the second set of X ... than the first set"
+    ("case", "2nd set frames late 1.5h", [shift("T2.2", 1.5)]),
+    ("case", "Second window-frame delivery is 1h late. First batch fine.", [shift("T2.2", 1)]),
+    ("case", "The second set of windows takes 45 min to install.", [dur("T9.2", 0.75)]),
+    (
+        "case",
+        "Second set: frame install 1h30, window install 45'.",
+        [dur("T8.2", 1.5), dur("T9.2", 0.75)],
+    ),
+    (
+        "floors",
+        "The second set of floor tiles will take 5 hours to lay, the room is bigger than the "
+        "first set.",
+        [dur("P5.2", 5)],
+    ),
+    ("floors", "2nd set tiles 30 min late", [shift("P4.2", 0.5)]),
 ]
 
 

@@ -773,7 +773,7 @@ class _Reader:
         group = [mention] if carried else self._group(view.tasks, mention, leftwards=True)
         span = cue_span if carried else self._span(cue_span, *[(m.start, m.end) for m in group])
         if cue.kind in _LATE_KINDS:
-            group = [self._material(m) for m in group]
+            group = [self._material(m, view.clause.start) for m in group]
         elif _FAMILY[cue.kind] == "duration":  # "the conduit will take 2 h": move or install?
             group = [_undecided(m) if m.default and not self._names_work(m) else m for m in group]
         for m in group:
@@ -810,7 +810,7 @@ class _Reader:
             for t in tokenize(self.text, m.start, m.end)
         )
 
-    def _material(self, m: TaskMention) -> TaskMention:
+    def _material(self, m: TaskMention, clause_start: int) -> TaskMention:
         """ "The window frames are late": a thing, not work, is late, so its delivery is.
 
         Only for a mention that names no work (no task verb) and whose candidates hold
@@ -836,6 +836,8 @@ class _Reader:
         work = self.linker.members(m.targets[0]) if m.targets else []
         k = work.index(m.targets[0]) if m.targets and m.targets[0] in work else 0
         target = copies[k] if k < len(copies) else moves[0]
+        if not m.targets:  # "2nd set frames late": the set says which delivery
+            target = self.linker.set_copy(self.text, clause_start, moves[0], m.end) or target
         return TaskMention(m.start, m.end, m.candidates, (target,), 0.75, m.modifier, m.words)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:

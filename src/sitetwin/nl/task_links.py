@@ -13,7 +13,7 @@ from sitetwin.nl.lexicon import (
 )
 from sitetwin.nl.link_index import Group, LinkIndex, Word, words_of
 from sitetwin.nl.mentions import TaskMention
-from sitetwin.nl.numbers import NUMBER, parse_number, parse_ordinal
+from sitetwin.nl.numbers import DURATION, NUMBER, parse_number, parse_ordinal
 from sitetwin.nl.text import canon
 
 __all__ = ["TaskLinks"]
@@ -22,10 +22,18 @@ _AUXILIARIES = re.compile(
     r"\s+(?:(?:must|will|shall|should|can|could|would|has|have|had|is|are|was|were|be|been"
     r"|being|to|get|got|gets|need|needs|now|still|also|all|both)\s+)+"
 )
+_TAKES_TO = re.compile(
+    r"\s+(?:(?:will|would|should|could|may|might|now|still|also)\s+)*(?:take|takes|took|need"
+    rf"|needs|needed|require|requires)\s+(?:(?:only|about|around|roughly|approx)\s+)?{DURATION}"
+    r"\s+to\s+"
+)
+"""Between a thing and its verb: "the second set of windows takes 45 min to *install*"."""
+_OF = re.compile(r"\s*(?:of|for|from|in)?\s*(?:the\s+)?")
 _COPY_BEFORE = re.compile(
     r"(?:\b(?P<q>both|all|each|every)\s+(?:of\s+)?(?:the\s+)?(?:" + NUMBER + r"\s+)?"
     r"|\bthe\s+(?P<o>first|second|third|fourth|fifth|sixth|\d+(?:st|nd|rd|th)|other|last)\s+"
-    r"(?:one\s+of\s+the\s+)?)$"
+    r"(?:one\s+of\s+the\s+)?"
+    r"|(?<![\w'])(?P<b>second|third|fourth|fifth|sixth|2nd|3rd|[4-9]th)\s+)$"
 )
 
 
@@ -204,14 +212,18 @@ class TaskLinks(LinkIndex):
         """
         m = _COPY_BEFORE.search(text[clause_start:s])
         q_start = clause_start + m.start() if m else s
-        if m is None and len(g.members) > 1 and (copy := self._set_copy(text, clause_start, e, g)):
+        if (
+            m is None
+            and len(g.members) > 1
+            and (copy := self._set_copy(text, clause_start, e, g, s))
+        ):
             return copy, s
         if m and m.group("q"):
             coordination = m.group("q") == "both" and re.match(r"\s*(?:,|and\b)", text[e:])
             if not coordination:
                 return tuple(g.members), q_start
-        if m and m.group("o"):
-            word = m.group("o")
+        if m and (m.group("o") or m.group("b")):  # "the 2nd frame install", "second delivery"
+            word = m.group("o") or m.group("b")
             if word == "last":
                 return (g.members[-1],), q_start
             if word == "other":
@@ -229,7 +241,14 @@ class TaskLinks(LinkIndex):
         m = re.match(r"\s*([a-z]+)", text[pos:])
         return m is not None and canon(m.group(1)) in self._task_vocab
 
-    def _set_copy(self, text: str, clause_start: int, e: int, g: Group) -> tuple[str, ...]:
+    def set_copy(self, text: str, clause_start: int, tid: str, e: int) -> str | None:
+        """The copy of ``tid``'s group a set said near ``e`` means, if one is said."""
+        copy = self._set_copy(text, clause_start, e, self._groups[self._group_of.get(tid, tid)])
+        return copy[0] if len(copy) == 1 else None
+
+    def _set_copy(
+        self, text: str, clause_start: int, e: int, g: Group, s: int | None = None
+    ) -> tuple[str, ...]:
         """ "The 2nd set frames", "frames for set 2", "applies to both sets": which copies."""
         stop = re.search(r"[.;\n]", text[e:])
         hi = e + (stop.start() if stop else len(text) - e)
@@ -243,6 +262,9 @@ class TaskLinks(LinkIndex):
         if not (after or before):
             return ()
         m = after[0] if after else before[-1]
+        own = [b for b in before if s is not None and _OF.fullmatch(text, b.end(), s)]
+        if own:  # "the second set of windows ... than the first set": its own set
+            m = own[-1]
         if m.group("all"):
             return tuple(g.members)
         word = m.group("o") or m.group("n") or ""
@@ -265,13 +287,18 @@ class TaskLinks(LinkIndex):
         out: list[TaskMention] = []
         for m in mentions:
             prev = out[-1] if out else None
+            verb = (  # "... takes 45 min to install": the verb names the work, however clear
+                prev is not None
+                and m.words <= self.verb_canons
+                and _TAKES_TO.fullmatch(text, prev.end, m.start) is not None
+            )
             if (
                 prev is not None
                 and prev.ambiguous
-                and m.ambiguous
+                and (m.ambiguous or verb)
                 and prev.words
                 and m.words
-                and _AUXILIARIES.fullmatch(text[prev.end : m.start])
+                and (_AUXILIARIES.fullmatch(text[prev.end : m.start]) or verb)
             ):
                 decision = self._decide(set(prev.words | m.words), set(), "primary")
                 if decision is not None and len(decision[0]) == 1:

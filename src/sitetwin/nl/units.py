@@ -22,6 +22,8 @@ _AFTER = re.compile(
     rf"\b(?:late|behind|delayed|early|ahead|earlier|later|pushed|slipped|back)\s+by\s+"
     rf"(?P<n>{NUMBER})(?!\.?\d)(?=\s*(?:$|[,.;!)]|too\b|as\s+well\b|also\b|and\b|so\b|but\b))"
 )
+_PRIME = re.compile(r"(?<![\w.:'])(?P<n>[1-9]\d?)(?=')(?!'\w)")
+"""A prime after minutes, as written on plans and notes: "window install 45'"."""
 _SMALLEST = 10
 _SIGNED = re.compile(
     r"(?<![\w.])[+-](?P<n>\d{2,3})(?=\s*(?:$|[,.;!)]|and\b|late\b|early\b|start\b|delay\b))"
@@ -37,7 +39,7 @@ _TAKES = re.compile(
 def implied_minutes(text: str) -> list[tuple[int, int, str]]:
     """``(end, end, unit)`` after each bare number of ``text`` whose unit goes unsaid."""
     out: list[tuple[int, int, str]] = []
-    for rx in (_BEFORE, _AFTER, _SIGNED):
+    for rx in (_BEFORE, _AFTER, _SIGNED, _PRIME):
         for m in rx.finditer(text):
             n = parse_number(m.group("n"))
             if n is not None and n >= _SMALLEST and n == int(n):
