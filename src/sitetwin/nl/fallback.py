@@ -61,10 +61,13 @@ _CLASSES: dict[str, str] = {
     "reinforced expanded increased",
     "back": "back fixed repaired returned restored online operational again",
 }
-_NEGATION = re.compile(r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't)\b")
+_NEGATION = re.compile(
+    r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't|can't|cannot|cant)\b"
+)
 _RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\b")
 _TO_DEPOT = re.compile(r"\bback\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)")
 _BACK_UP = re.compile(r"\bback\s+(?:up|online|in|on|from|to\s+work|again)\b|\bfixed|\brepaired")
+_CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _INSTEAD = re.compile(r"\b(?:instead\s+of|rather\s+than|not|vs\.?|versus|from)\s*$")
 _TOTAL = re.compile(r"\s+(?:total|in\s+total|overall|all\s+in|altogether)\b")
 _PLUS = re.compile(r"(?:^|[\s(])(?:(\+)\s?|(-))$")
@@ -116,8 +119,8 @@ _LINKED = re.compile(
 _GO_AHEAD = re.compile(r"\b(?:may|can|could)\s+(?:now\s+)?(?:go\s+ahead|start|begin|proceed|run)\b")
 _B4 = re.compile(r"\bb4\b")
 _FINE = re.compile(
-    r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?)|on\s+(?:time|track"
-    r"|schedule))\b"
+    r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?|downtime)|on\s+(?:time|track"
+    r"|schedule)|as\s+planned|still\s+(?:working|running|going)|running\s+slow(?:er)?|slower)\b"
 )
 
 
@@ -148,7 +151,7 @@ def fallback_cues(
     """Cues for ``text[start:end]`` decided from its contents; empty if nothing fits."""
     words = _found(text, start, end)
     if robots:
-        cues = _robot_cues(text, start, end, words)
+        cues = _robot_cues(text, start, end, _of_robots(text, words, robots))
         if cues or not tasks:
             return cues
     ids = {t for m in tasks for t in (m.targets or m.candidates[:1])}
@@ -172,6 +175,47 @@ def fallback_cues(
     return []
 
 
+_PARTICLE = re.compile(
+    r"\b(?:carr(?:y|ied|ies|ying)|clean(?:ed|s|ing)?|sort(?:ed|s|ing)?|work(?:ed|s|ing)?"
+    r"|figur(?:e|ed|es|ing)|check(?:ed|s|ing)?|help(?:ed|s|ing)?|find|found|point(?:ed)?"
+    r"|roll(?:ed|s|ing)?|fill(?:ed|s|ing)?|ironed|lay|laid|set|try|tried|while|when|whenever"
+    r"|once)\s+(?:\w+\s+){0,4}?$"
+)
+"""Before an "out" that is no fault: "carried out", "cleaned out", "while the bot is out"."""
+_THOSE = re.compile(r"\s+(?:\w+\s+)?(?:of\s+)?(?:those|these|them|ones?)\b")
+_BESIDE = frozenset(
+    {"get", "got", "gets", "getting", "new", "extra", "additional", "another", "more", "plus"}
+)
+"""Added words that say so only of a robot right after them ("got a second sprayer"), not
+of a thing ("the sprayer is getting half the flow", "the new thicker paint")."""
+
+
+def _of_robots(
+    text: str, words: dict[str, list[Token]], robots: Sequence[RobotMention]
+) -> dict[str, list[Token]]:
+    """The class words that can be said of the robots named: an added word next to no robot,
+    a particle "out", are dropped."""
+
+    def beside(t: Token) -> bool:
+        if _THOSE.match(text, t.end):  # "we got two more of those"
+            return True
+        return any(
+            r.start <= t.start <= r.end + 1  # inside it, or right after ("a cart got ...")
+            or (0 <= r.start - t.end <= 30 and "." not in text[t.end : r.start])
+            for r in robots
+        )
+
+    def fault(t: Token) -> bool:
+        if t.text != "out":
+            return True
+        return not _PARTICLE.search(text, max(0, t.start - 60), t.start)
+
+    out = dict(words)
+    out["added"] = [t for t in words.get("added", []) if t.text not in _BESIDE or beside(t)]
+    out["down"] = [t for t in words.get("down", []) if fault(t)]
+    return {k: v for k, v in out.items() if v}
+
+
 _FROM_PLACE = re.compile(r"\b(?:from|off|out\s+of)\s+(?:the\s+|our\s+|a\s+)?$")
 _CHARGED = frozenset({"charged", "serviced", "repaired", "calibrated"})
 
@@ -185,7 +229,7 @@ def _down(text: str, start: int, tok: Token) -> bool:
 
 def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) -> list[Cue]:
     body = text[start:end]
-    if _FINE.search(body):
+    if _FINE.search(body) or _CALL_BACK.search(body):
         return []
     if m := _TO_DEPOT.search(body):
         return [Cue(Kind.ROBOT_DOWN, start + m.start(), start + m.end())]
