@@ -17,6 +17,7 @@ from sitetwin.changes import (
     AddDependency,
     Change,
     RobotCount,
+    RobotDown,
     SetDeadline,
     SetDuration,
     ShiftStart,
@@ -115,6 +116,26 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         [dur("P5.2", 5)],
     ),
     ("floors", "2nd set tiles 30 min late", [shift("P4.2", 0.5)]),
+    # --- what is said not to happen, or only supposed, changes nothing
+    ("big", "Sprayer OK. Cargo bots OK. Suction manipulator NOT ok - cup torn.", [count("R3", -1)]),
+    (
+        "facade",
+        "The drone dropped off the network and would not reboot.",
+        [RobotDown(robot="DR-1")],
+    ),
+    ("fitout", "A cart got dropped off at gate 2 this morning.", [count("CT", 1)]),
+    (
+        "fitout",
+        "We're adding a second ceiling lifter. (The extra test rig we talked about is not "
+        "happening.)",
+        [count("CL", 1)],
+    ),
+    (
+        "masonry",
+        "We looked at what happens if the cement is late; in that case the slab pour would "
+        "slip by an hour, but nothing is decided.",
+        [],
+    ),
 ]
 
 

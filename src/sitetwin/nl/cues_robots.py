@@ -33,7 +33,10 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|taken\s+off\s+site|withdrawn|reassigned|sent\s+(?:away|back|elsewhere"
             r"|to\s+another\s+site)|recalled|stolen|decommissioned)"
             r"|(?:leaving|left|leave)\s+the\s+site|lose|losing|crashed|tipped\s+over|fell\s+over"
-            r"|back\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier|factory))\b"
+            r"|back\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier|factory)"
+            r"|not\s+(?:ok|okay|usable|safe\s+to\s+use|fit\s+for\s+use)"
+            r"|dropped\s+off\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid)"
+            r"|(?:would|will|did|does)\s*(?:not|n't)\s+(?:re)?(?:boot|start|power\s+on))\b"
         ),
     ),
     Spec(
@@ -43,7 +46,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received|lent|loaned"
             r"|borrowed)\b"
             r"|\b(?:was|were|been|got|get|being|be)\s+delivered\b"
-            r"|\b(?:dropped\s+off|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"
+            r"|\b(?:dropped\s+off(?!\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid))"
+            r"|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"
         ),
         strong=True,
     ),
