@@ -230,6 +230,21 @@ _NO_IMPACT = re.compile(
 )
 
 
+_STILL_UP = re.compile(
+    r"\bstill\s+(?:working|running|going|usable|operational)\b|\b(?:running|working)\s+slow(?:er)?\b"
+    r"|\bno\s+downtime\b"
+)
+"""A robot said to work on, only worse ("a seal is gone, so it's still working but slower"):
+not down, and not back either."""
+_CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
+_DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
+"""A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
+
+
+def _robot_said(item: Draft | Clarification) -> bool:
+    return isinstance(item, Draft) and isinstance(item.change, RobotDown | RobotUp | RobotCount)
+
+
 def _back(item: Draft | Clarification) -> bool:
     """A robot said to be back (up again, or one more of its type)."""
     if not isinstance(item, Draft):
@@ -352,6 +367,8 @@ class _Reader:
         clauses = split_clauses(self.text)
         asking = {c.sentence for c in clauses if _REQUEST_IF.search(c.text)}
         quiet = {c.sentence for c in clauses if _NO_IMPACT.search(c.text)}
+        still = {c.sentence for c in clauses if _STILL_UP.search(c.text)}
+        unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
         views = [self._view(c, c.sentence in asking) for c in clauses]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
@@ -370,6 +387,8 @@ class _Reader:
                 ]
             if view.clause.sentence in quiet:  # "R2-1 update at 10:00, back at 10:20, no impact"
                 self.out[before:] = [d for d in self.out[before:] if not _back(d)]
+            if view.clause.sentence in still or unhurt:  # "still working but slower"
+                self.out[before:] = [d for d in self.out[before:] if not _robot_said(d)]
             said = {self._about(d.change) for d in self.out[before:] if isinstance(d, Draft)}
             last = self._last or last
             history.extend(view.tasks)
@@ -651,6 +670,11 @@ class _Reader:
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
         cues = [c for c in cues if not self._per_item(c)]
+        cues = [  # "I'll call you back" is no robot back
+            c
+            for c in cues
+            if not (c.kind is Kind.ROBOT_BACK and _CALL_BACK.search(t, max(0, c.start - 20), c.end))
+        ]
         tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
         robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
@@ -661,7 +685,7 @@ class _Reader:
         body = clause.text
         asked = clause.question or bool(_INTERROGATIVE.match(body))
         supposed = not request and bool(_HYPOTHETICAL.search(body))
-        skipped = (asked and not _POLITE.search(body)) or supposed
+        skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         skipped = skipped or bool(_CALLED_OFF.search(body))
         return _ClauseView(clause, tasks, robots, cues, skipped)
