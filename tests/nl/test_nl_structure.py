@@ -136,6 +136,33 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "slip by an hour, but nothing is decided.",
         [],
     ),
+    # --- "it" / "they" stand for what was named last; a state said later settles it
+    (
+        "fitout",
+        "The copper pipes were late yesterday, and today they're late again, about 40 minutes.",
+        [shift("P1", 40 / 60)],
+    ),
+    (
+        "masonry",
+        "We feared the brick delivery would be an hour late, but the yard says it's on schedule.",
+        [],
+    ),
+    (
+        "facade",
+        "The battens crew was 20 min late this morning, but they're here now and the battens "
+        "start on time.",
+        [],
+    ),
+    (
+        "fitout",
+        "The test rig was down for half an hour but it's back up and working fine.",
+        [],
+    ),
+    (
+        "big",
+        "One cargo robot was down for a bit but it's back up. The sprayer is down though.",
+        [count("R6", -1)],
+    ),
 ]
 
 

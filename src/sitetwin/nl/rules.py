@@ -208,6 +208,41 @@ def _same(change: Change) -> object:
     return change
 
 
+_PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
+_ON_TIME = re.compile(
+    r"\b(?:on\s+(?:time|schedule|track)|as\s+(?:planned|scheduled)|no\s+(?:delay|longer\s+late)"
+    r"|(?:is|are|was|were)(?:\s+not|n't)\s+(?:late|delayed)(?!\s+by))\b"
+)
+"""Said of a task after a delay of it was: the delay is over ("... but it's on schedule")."""
+
+Named = TaskMention | RobotMention
+
+
+def _named(view: _ClauseView) -> list[Named]:
+    return sorted([*view.tasks, *view.robots], key=lambda m: m.start)
+
+
+def _antecedent(named: list[Named]) -> Named | None:
+    """The task or robot named last, if it was settled: what "it" stands for next."""
+    if not named:
+        return None
+    last = named[-1]
+    if isinstance(last, TaskMention):
+        return last if last.targets else None
+    return last if last.robot or last.robot_type else None
+
+
+def _pronoun(text: str, clause: Clause, antecedent: Named) -> list[Named]:
+    """The clause's first pronoun as a mention of ``antecedent`` (or none)."""
+    m = _PRONOUN.search(text, clause.start, clause.end)
+    if m is None:
+        return []
+    conf = round(antecedent.confidence * CARRIED, 3)
+    if isinstance(antecedent, RobotMention):
+        return [replace(antecedent, start=m.start(), end=m.end(), confidence=conf)]
+    return [replace(antecedent, start=m.start(), end=m.end(), confidence=conf, modifier=False)]
+
+
 def _undecided(m: TaskMention) -> TaskMention:
     """A mention taken as the work, put back as the question it was."""
     return TaskMention(m.start, m.end, m.candidates, (), 0.0, m.modifier, m.words)
@@ -236,6 +271,11 @@ _STILL_UP = re.compile(
 )
 """A robot said to work on, only worse ("a seal is gone, so it's still working but slower"):
 not down, and not back either."""
+_ALL_QUIET = re.compile(
+    r"\W*no\s+(?:impact|change|changes|effect|downtime)(?:\s+(?:expected|to\s+(?:the\s+)?"
+    r"(?:plan|schedule)))?\W*$"
+)
+"""A sentence that only says "No impact.": of the whole message."""
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
@@ -312,6 +352,8 @@ class _Reader:
     out: list[Draft | Clarification] = field(default_factory=list)
     _emitted: list[tuple[int, int]] = field(default_factory=list)
     """The span (of the repaired text) of every draft emitted, in order."""
+    _undone: set[str] = field(default_factory=set)
+    """Robot types said to be down and then back in this message."""
     _last: tuple[Cue, float] | None = None
     """The last subject cue the clause just read had, for an ellipsis after it."""
 
@@ -367,18 +409,25 @@ class _Reader:
         clauses = split_clauses(self.text)
         asking = {c.sentence for c in clauses if _REQUEST_IF.search(c.text)}
         quiet = {c.sentence for c in clauses if _NO_IMPACT.search(c.text)}
+        if any(_ALL_QUIET.match(c.text) for c in clauses):  # "... back within 10 min. No impact."
+            quiet = {c.sentence for c in clauses}
         still = {c.sentence for c in clauses if _STILL_UP.search(c.text)}
         unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
         views = [self._view(c, c.sentence in asking) for c in clauses]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
         said: set[tuple[str, ...]] = set()
+        named: list[TaskMention | RobotMention] = []
         for i, view in enumerate(views):
             if view.skipped:  # asks or supposes; still names what "it" may refer to next
                 history.extend(view.tasks)
+                named.extend(_named(view))
                 continue
+            if not (view.tasks or view.robots) and (ante := _antecedent(named)):
+                view = views[i] = self._view(view.clause, view.clause.sentence in asking, ante)
             before = len(self.out)
             self._read(views, i, history, last)
+            self._on_time(view, before)
             if i and self._consequence(views, i):  # "..., so we have one more cargo robot"
                 self.out[before:] = [
                     d
@@ -392,12 +441,34 @@ class _Reader:
             said = {self._about(d.change) for d in self.out[before:] if isinstance(d, Draft)}
             last = self._last or last
             history.extend(view.tasks)
+            named.extend(_named(view))
+
+    def _on_time(self, view: _ClauseView, before: int) -> None:
+        """ "The duct would be 1 hour late, but ... it's on schedule": a task said to be on
+        time after its delay was read has no delay."""
+        if not _ON_TIME.search(view.clause.text):
+            return
+        said = [*view.tasks, *(self._material(m, view.clause.start) for m in view.tasks)]
+        tasks = {t for m in said for t in m.targets}
+        spans = [self._repaired.span(m.start, m.end) for m in view.tasks]
+        self.out[:before] = [
+            d
+            for d in self.out[:before]
+            if not (
+                isinstance(d, Draft)
+                and isinstance(d.change, ShiftStart)
+                and (
+                    d.change.task in tasks or any(s < d.span[1] and d.span[0] < e for s, e in spans)
+                )
+            )
+        ]
 
     def _consequence(self, views: list[_ClauseView], i: int) -> bool:
-        """The clause follows from the one before ("so", "which means") in one sentence."""
+        """The clause follows from the one before ("so", "which means"), in one sentence or
+        as the next ("... got delivered. So we've got one more cargo robot")."""
         prev, c = views[i - 1].clause, views[i].clause
         lead = self.text[prev.end : c.start] + " " + c.text[:20]
-        return prev.sentence == c.sentence and bool(_SO.search(lead))
+        return c.sentence - prev.sentence in (0, 1) and bool(_SO.search(lead))
 
     def _about(self, change: Change) -> tuple[str, ...]:
         """What a change is about, a robot as its type (a robot down is one fewer of them)."""
@@ -651,9 +722,12 @@ class _Reader:
                 self._robot(cue, view, lo, hi, conf, seen)
         return last
 
-    def _view(self, clause: Clause, request: bool = False) -> _ClauseView:
+    def _view(
+        self, clause: Clause, request: bool = False, antecedent: Named | None = None
+    ) -> _ClauseView:
         """``request``: the sentence asks politely ("grateful if ..., and if ..."): its "if"
-        supposes nothing."""
+        supposes nothing. ``antecedent``: the task a pronoun of a clause naming nothing
+        stands for ("the conduit was late yesterday, and today *it's* late again")."""
         t = self.text
         robots = self.linker.robots(t, clause.start, clause.end)
         masked = [(r.start, r.end) for r in robots]
@@ -661,6 +735,10 @@ class _Reader:
             self.linker.work(t, clause.start, m)
             for m in self.linker.tasks(t, clause.start, clause.end, masked)
         ]
+        if antecedent is not None and not (tasks or robots):
+            carried = _pronoun(t, clause, antecedent)
+            tasks = [m for m in carried if isinstance(m, TaskMention)]
+            robots = [m for m in carried if isinstance(m, RobotMention)]
         if any(not self._bare_verb(m) for m in tasks):  # "the start of X has *moved* 3 h later"
             tasks = [m for m in tasks if not self._bare_verb(m)]
         cues = [
@@ -1103,6 +1181,8 @@ class _Reader:
             n = int(cue.value)
         if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
+        if cue.kind is Kind.ROBOT_BACK and self._undown(rt):
+            return  # "the sprayer was down for 20 minutes but it's back up": no change
         if cue.kind is Kind.ROBOT_BACK:
             down = [r for r in self.project.robots_down if self.project.robot_by_id[r].type == rt]
             for rid in down[: n or len(down)]:
@@ -1126,6 +1206,22 @@ class _Reader:
         if delta < 0 and not partitive and self._down_instead(rt, n, span, conf):
             return
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
+
+    def _undown(self, rt: str) -> bool:
+        """Take back the last robot of type ``rt`` said to be down in this message (once: a
+        second reading of the same words finds it taken back)."""
+        if rt in self._undone:
+            return True
+        for k in range(len(self.out) - 1, -1, -1):
+            d = self.out[k]
+            c = d.change if isinstance(d, Draft) else None
+            if (isinstance(c, RobotCount) and c.delta < 0 and c.robot_type == rt) or (
+                isinstance(c, RobotDown) and self.project.robot_by_id[c.robot].type == rt
+            ):
+                del self.out[k]
+                self._undone.add(rt)
+                return True
+        return False
 
     def _about_type(self, item: Draft | Clarification, rt: str) -> bool:
         if not isinstance(item, Draft):
