@@ -1,5 +1,7 @@
 """Classes of message the f and g corpora showed the rules missing, in phrasings of our own.
 
+Robots called by what they are ("cart 2", "the suction lifter", "the big two-gripper arm",
+"the light one with the fine gripper, no heavy lift").
 A robot named as the reason for work, not as a change to the fleet ("the sprayer is running
 slow", "while the camera bot is out"); a speaker who gives up on a sentence ("never mind");
 a conflict lifted again ("can run together again"), read on a project that has it. None of
@@ -8,14 +10,18 @@ these texts is in the corpora: they test the class, not the corpus message it ca
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
 from nl_catalogues import case_study
 
+from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     Change,
     RemoveConflict,
     RobotCount,
+    RobotDown,
     SetDuration,
     apply,
 )
@@ -31,16 +37,19 @@ def _conflicted() -> Project:
     )
 
 
-def _rounded(changes: list[Change]) -> list[dict[str, object]]:
-    out = []
-    for c in changes:
-        d = c.model_dump()
-        if isinstance(d.get("hours"), float):
-            d["hours"] = round(d["hours"], 4)
-        if "tasks" in d:
-            d["tasks"] = sorted(d["tasks"])
-        out.append(d)
-    return sorted(out, key=repr)
+def _same(got: list[Change], expected: list[Change], project: Project) -> bool:
+    """Equal in the paper's form (a robot down is one fewer of its type; hours at 1e-6)."""
+
+    def keys(changes: list[Change]) -> Counter[object]:
+        pairs = [
+            c.model_copy(update={"tasks": tuple(sorted(c.tasks))})
+            if isinstance(c, AddConflict | RemoveConflict)
+            else c
+            for c in changes
+        ]
+        return Counter(paper_keys(pairs, project))
+
+    return keys(got) == keys(expected)
 
 
 ROBOT_AS_REASON: list[tuple[str, list[Change]]] = [
@@ -69,10 +78,42 @@ ROBOT_AS_REASON: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), ROBOT_AS_REASON)
 def test_a_robot_said_as_a_reason(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _rounded(result.change_list) == _rounded(expected), result.questions
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+DESCRIBED: list[tuple[str, list[Change]]] = [
+    ("trolley 1 is dead, the drive motor overheated", [RobotCount(robot_type="R1", delta=-1)]),
+    ("both haulers are stuck behind the scaffold", [RobotCount(robot_type="R1", delta=-2)]),
+    ("the suction lifter lost vacuum, it's down", [RobotDown(robot="R3-1")]),
+    ("the big arm with two grippers broke down", [RobotCount(robot_type="R2", delta=-1)]),
+    (
+        "new machine arrived: the heavy one with a plain parallel gripper, no precise grip",
+        [RobotCount(robot_type="R4", delta=1)],
+    ),
+    (
+        "we're borrowing a small arm with a fine gripper from the other job",
+        [RobotCount(robot_type="R5", delta=1)],
+    ),
+    ("renting one more carrier for the week", [RobotCount(robot_type="R1", delta=1)]),
+    ("Bertha (the suction lifter) is down", [RobotDown(robot="R3-1")]),
+    (
+        "Trolley got delivered this morning, it's on charge. So one more cargo robot from today.",
+        [RobotCount(robot_type="R1", delta=1)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), DESCRIBED)
+def test_a_robot_called_by_what_it_is(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
 
 
 NOTHING: list[str] = [
+    "Charlie One, Base, copy that, out.",
+    "the hoist is out so the carts have to go round by the ramp",
+    "tyre change on both carts done, both at 100%",
+    "Sprayer e-stop tripped at 9, reset it, running again in five minutes. No impact.",
     "the inspection robot carried out its morning scan, all good",
     "sprayer was cleaned out overnight, ready as planned",
     "the camera bot can't get under the scaffold so it went round the other way",
@@ -107,7 +148,10 @@ LIFTED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), LIFTED)
 def test_a_conflict_lifted_where_there_is_one(text: str, expected: list[Change]) -> None:
     result = interpret(text, _conflicted())
-    assert _rounded(result.change_list) == _rounded(expected), result.questions
+    assert _same(result.change_list, expected, _conflicted()), (
+        result.change_list,
+        result.questions,
+    )
 
 
 def test_a_conflict_lifted_where_there_is_none_changes_nothing() -> None:

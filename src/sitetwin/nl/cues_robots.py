@@ -44,7 +44,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:(?:has|have|had|was|were|got|is|are|been|be)\s+(?:been\s+|being\s+)?)?"
             r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received|lent|loaned"
-            r"|borrowed)\b"
+            r"|borrowed|borrowing|renting|hiring|leasing|on\s+loan)\b"
             r"|\b(?:was|were|been|got|get|being|be)\s+delivered\b"
             r"|\b(?:dropped\s+off(?!\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid))"
             r"|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"

@@ -120,7 +120,7 @@ _GO_AHEAD = re.compile(r"\b(?:may|can|could)\s+(?:now\s+)?(?:go\s+ahead|start|be
 _B4 = re.compile(r"\bb4\b")
 _FINE = re.compile(
     r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?|downtime)|on\s+(?:time|track"
-    r"|schedule)|as\s+planned|still\s+(?:working|running|going)|running\s+slow(?:er)?|slower)\b"
+    r"|schedule)|as\s+planned|at\s+100(?=\s*%)|still\s+(?:working|running|going)|running\s+slow(?:er)?|slower)\b"
 )
 
 
@@ -182,6 +182,7 @@ _PARTICLE = re.compile(
     r"|once)\s+(?:\w+\s+){0,4}?$"
 )
 """Before an "out" that is no fault: "carried out", "cleaned out", "while the bot is out"."""
+_JOIN = re.compile(r"\b(?:so|because|as|since|and|but|while|which|meaning)\b|[,;]")
 _THOSE = re.compile(r"\s+(?:\w+\s+)?(?:of\s+)?(?:those|these|them|ones?)\b")
 _BESIDE = frozenset(
     {"get", "got", "gets", "getting", "new", "extra", "additional", "another", "more", "plus"}
@@ -210,9 +211,13 @@ def _of_robots(
             return True
         return not _PARTICLE.search(text, max(0, t.start - 60), t.start)
 
-    out = dict(words)
-    out["added"] = [t for t in words.get("added", []) if t.text not in _BESIDE or beside(t)]
-    out["down"] = [t for t in words.get("down", []) if fault(t)]
+    def own(t: Token) -> bool:  # "the goods lift is out *so* the cart has to ...": the lift's
+        first = min((r.start for r in robots), default=t.start)
+        return t.start >= first or not _JOIN.search(text, t.end, first)
+
+    out = {k: [t for t in v if own(t)] for k, v in words.items()}
+    out["added"] = [t for t in out.get("added", []) if t.text not in _BESIDE or beside(t)]
+    out["down"] = [t for t in out.get("down", []) if fault(t)]
     return {k: v for k, v in out.items() if v}
 
 

@@ -67,7 +67,7 @@ CAPABILITY_SYNONYMS: tuple[tuple[frozenset[str], tuple[str, ...]], ...] = tuple(
         (
             "payload heavy capacity",
             "heavy,heavy load,heavy loads,heavy lifting,heavy lift,heavy duty,high payload,"
-            "high capacity,payload,strong,lifting heavy,big loads",
+            "high capacity,payload,strong,lifting heavy,big loads,big,large",
         ),
         (
             "precise precision fine",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from dataclasses import replace
 
 from sitetwin.nl.lexicon import (
     DETERMINERS,
@@ -13,6 +14,7 @@ from sitetwin.nl.lexicon import (
 from sitetwin.nl.link_index import LinkIndex, Word
 from sitetwin.nl.mentions import RobotMention
 from sitetwin.nl.numbers import COUNT, Count, parse_count, parse_ordinal
+from sitetwin.nl.robot_nouns import LIGHT, PAIR_OF_GRIPPERS, implied
 from sitetwin.nl.text import Token, canon
 
 __all__ = ["RobotLinks"]
@@ -33,6 +35,35 @@ _HAVE = frozenset(
 )
 """After "which" / "that": the robot's description goes on ("that transport cargo")."""
 _PUNCT = re.compile(r"[,;:]|\s-+\s")
+
+
+_APPOSITION = re.compile(r"\s*[:(]\s*")
+
+
+def _appositions(text: str, found: list[RobotMention]) -> list[RobotMention]:
+    """ "New arm arrived: heavy one with the standard gripper", "Bertha (the suction
+    lifter)": a robot of no clear type, described right after, is the one described."""
+    out: list[RobotMention] = []
+    for m in found:
+        prev = out[-1] if out else None
+        if (
+            prev is not None
+            and prev.robot is None
+            and prev.robot_type is None
+            and m.robot_type is not None
+            and m.count is None
+            and _APPOSITION.match(text, prev.end)
+            and _gap_ok(text, prev.end, m.start)
+        ):
+            out[-1] = replace(m, start=prev.start, count=prev.count, addition=prev.addition)
+            continue
+        out.append(m)
+    return out
+
+
+def _gap_ok(text: str, end: int, start: int) -> bool:
+    """Only a colon or bracket and a few words (a verb, an article) between two mentions."""
+    return 0 <= start - end <= 12 and "." not in text[end:start]
 
 
 class RobotLinks(LinkIndex):
@@ -66,7 +97,7 @@ class RobotLinks(LinkIndex):
         words = self._words_in(text, start, end, taken)
         found.extend(self._named(text, start, end, words, taken, headless=True))
         found.sort(key=lambda m: m.start)
-        return found
+        return _appositions(text, found)
 
     def _swallow_noun(self, text: str, pos: int, end: int) -> int:
         """Extend an id mention over a following robot noun ("R2 robots")."""
@@ -180,18 +211,27 @@ class RobotLinks(LinkIndex):
         """Bare robot nouns, narrowed by the capabilities said around them."""
         out: list[RobotMention] = []
         for i, (tok, w) in enumerate(words):
-            if w is None or any(a <= tok.start < b for a, b in taken):
+            if any(a <= tok.start < b for a, b in taken):
                 continue
-            head = next((c for c in w.canons if c in self._heads), None)
-            if head is None or (head in self._task_vocab and head not in ("robot", "bot")):
-                continue
+            noun = implied(tok.text)
+            if noun is None and (said := self._pronoun(words, i)) is not None:
+                if any(a <= words[i - 1][0].start < b for a, b in taken):
+                    continue  # "the glass lifter (suction one)": the robot said before
+                noun = said
+            head = "robot"
+            if noun is None:
+                found = next((c for c in w.canons if c in self._heads), None) if w else None
+                if found is None or (found in self._task_vocab and found not in ("robot", "bot")):
+                    continue
+                head = found
             lo = i
             while lo > 0 and i - lo < 4:
                 prev = words[lo - 1][0]
                 if prev.text in DETERMINERS or prev.text in PREPOSITIONS:
                     break
                 ordinal = parse_ordinal(prev.text) is not None or prev.text in ("nd", "rd", "th")
-                if ordinal or parse_count(prev.text) is not None:
+                hyphen = text[prev.end : words[lo][0].start] == "-"  # "the two-gripper arm"
+                if (ordinal or parse_count(prev.text) is not None) and not hyphen:
                     break  # "a *third* cargo bot": how many, not what kind
                 if prev.text in (
                     "more",
@@ -220,14 +260,60 @@ class RobotLinks(LinkIndex):
                 hi += 1
             region = words[lo : hi + 1]
             caps, cap_end = self._capabilities(region)
-            types = sorted(self._heads[head])
+            denied = self._denied(region)
+            caps = (caps | self._caps_of_word(noun)) - denied
+            types = [t for t in sorted(self._heads[head]) if not denied & self._caps(t)]
             s = words[lo][0].start
             e = max(tok.end, cap_end)
+            if PAIR_OF_GRIPPERS.search(text, max(start, s - 12), max(e, region[-1][0].end)):
+                types = [t for t in types if len(self._grippers(t)) >= 2] or types
             count, addition, s = self._count(text, start, s)
             plural = tok.text.endswith("s") and canon(tok.text) != tok.text
             rt, cands, conf = self._by_capability(caps, types)
             taken.append((s, e))
             out.append(RobotMention(s, e, None, rt, cands, count, addition, plural, conf))
+        return out
+
+    def _pronoun(self, words: list[tuple[Token, Word | None]], i: int) -> str | None:
+        """ "The heavy *one* with the standard gripper", "the spray *one*": a robot said as
+        "one" after what it has, or before "with"; "" when it implies nothing more."""
+        if words[i][0].text != "one" or i == 0:
+            return None
+        prev = words[i - 1]
+        nxt = words[i + 1][0].text if i + 1 < len(words) else ""
+        if prev[0].text in DETERMINERS and nxt == "with":
+            return ""
+        if nxt != "with" and (i < 2 or words[i - 2][0].text not in DETERMINERS):
+            return None  # "Logistics One": a call sign, not "the heavy one"
+        if prev[0].text in LIGHT:
+            return ""
+        caps, _ = self._capabilities([prev])
+        return "" if caps else None
+
+    def _caps(self, rt: str) -> set[str]:
+        return set(self.project.robot_types[rt].capabilities)
+
+    def _grippers(self, rt: str) -> set[str]:
+        """A type's gripper capabilities (by id or description)."""
+        names = self.project.capabilities
+        return {c for c in self._caps(rt) if "grip" in c or "grip" in names.get(c, "").lower()}
+
+    def _caps_of_word(self, word: str | None) -> set[str]:
+        """The capabilities one word stands for ("cargo", "heavy")."""
+        if not word:
+            return set()
+        key = (canon(word),)
+        return {cap for phrase, cap in self._cap_phrases if phrase == key}
+
+    def _denied(self, region: list[tuple[Token, Word | None]]) -> set[str]:
+        """Capabilities a phrase says the robot lacks: "no heavy lift", "the little arm"."""
+        out: set[str] = set()
+        for j, (tok, _) in enumerate(region):
+            if tok.text in LIGHT:
+                out |= self._caps_of_word("heavy")
+            elif tok.text in ("no", "not", "without", "non"):
+                caps, _ = self._capabilities(region[j + 1 : j + 4])
+                out |= caps
         return out
 
     def _capabilities(self, region: list[tuple[Token, Word | None]]) -> tuple[set[str], int]:

@@ -44,7 +44,7 @@ _ENGLISH = frozenset(
         upgraded shaped shaper loving leased lasted lifted gifted turner tuned
         hauling wording wanted wanting waiting writing wiring filled trained grilled
         started startled stolen stooped unchanged changing changed
-        lifter lifters loader loaders
+        lifter lifters loader loaders carrier carriers hauler haulers trolley trolleys
         """,
     )
 )
