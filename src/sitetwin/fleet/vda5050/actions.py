@@ -105,11 +105,15 @@ def choose_rule(
     return candidates[0]  # nothing fits: the vehicle will say why it rejects the order
 
 
+def _destination(order: TaskOrder) -> str:
+    return order.destination or f"{order.task} drop-off"
+
+
 def _place(spec: ActionSpec, order: TaskOrder) -> str:
     if spec.at == "pickup":
         return STORAGE
     if spec.at == "destination":
-        return order.destination or f"{order.task} drop-off"
+        return _destination(order)
     return order.task
 
 
@@ -143,7 +147,7 @@ def task_stops(
             "robot": robot,
             "team": ",".join(order.robots),
             "material": order.material or "",
-            "destination": _place(ActionSpec(type="x", at="destination"), order),
+            "destination": _destination(order),
             "description": order.description or order.task,
             "duration_s": seconds,
             "duration_h": round(seconds / 3600.0, 6),

@@ -149,6 +149,8 @@ class _Vehicle:
     """An order of a withdrawn task it holds unstarted, kept for new work until ``held_until``."""
     held_until: float = 0.0
     seen: deque[tuple[Topic, int, str]] = field(default_factory=lambda: deque(maxlen=64))
+    topics: dict[tuple[Topic, str], str] = field(default_factory=dict)
+    """Topic names by (subtopic, version), made once."""
 
 
 class VdaAdapter:
@@ -264,7 +266,7 @@ class VdaAdapter:
             self._watch = None
         if self._link is not None:
             link, self._link = self._link, None
-            await asyncio.to_thread(link.stop)
+            await link.close()
 
     # -- extras --------------------------------------------------------------------------------
 
@@ -314,6 +316,7 @@ class VdaAdapter:
                 subscription(fleet.interface_name, fleet.protocol_version, t)
                 for t in (Topic.CONNECTION, Topic.STATE, Topic.FACTSHEET)
             ],
+            driver="loop",  # no network thread to take the GIL from the loop for each packet
         )
         self._link.start()
         self._began = time.monotonic()
@@ -421,14 +424,26 @@ class VdaAdapter:
 
     # -- sending -------------------------------------------------------------------------------
 
-    def _publish(self, v: _Vehicle, topic: Topic, body: dict[str, Any]) -> None:
+    def _publish(
+        self, v: _Vehicle, topic: Topic, body: dict[str, Any], *, check: bool = True
+    ) -> None:
+        """Send ``body`` with its header. ``check=False`` is for orders: ``orders`` builds them
+        from typed parts whose every shape the tests check against both schema versions, and
+        checking each one again would cost a burst of orders more than the sending does."""
         message = self._headers.wrap(v.id, topic, v.version, body)
-        check_message(topic, message)  # we never send what the schema refuses
+        if check:
+            check_message(topic, message)  # we never send what the schema refuses
         if self._link is None:
             log.warning("vda5050: closed; not sending %s to %s", topic, v.robot)
             return
-        name = topic_name(self.fleet.interface_name, v.version, v.id, topic)
-        self._link.publish(name, encode(message))
+        self._link.publish(self._topic(v, topic), encode(message))
+
+    def _topic(self, v: _Vehicle, topic: Topic) -> str:
+        key = (topic, v.version)
+        name = v.topics.get(key)
+        if name is None:
+            name = v.topics[key] = topic_name(self.fleet.interface_name, v.version, v.id, topic)
+        return name
 
     def _instant(self, v: _Vehicle, actions: list[dict[str, Any]]) -> None:
         self._publish(v, Topic.INSTANT_ACTIONS, instant_actions_body(actions, legacy=v.legacy))
@@ -437,7 +452,7 @@ class VdaAdapter:
     def _send_order(self, v: _Vehicle, m: Member, update: int, *, resend: bool = False) -> None:
         assert m.route is not None
         m.first_sent.setdefault(update, time.perf_counter())
-        self._publish(v, Topic.ORDER, order_body(m.route, update))
+        self._publish(v, Topic.ORDER, order_body(m.route, update), check=False)
         m.sent = max(m.sent, update)
         m.sent_at = time.monotonic()
         if resend:

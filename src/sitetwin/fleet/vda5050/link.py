@@ -16,7 +16,11 @@ with the same backoff. It is for processes with many connections — the robot e
 a hundred vehicles, each its own connection, on one loop instead of a hundred paho threads
 that take the GIL from each other for every packet. Callbacks then run straight from the
 read, and ``stop``/``drop`` must be called on the loop (``close``/``abort`` work in either
-mode). The TCP (and TLS) connect itself blocks the loop briefly, as it blocks paho's thread.
+mode). The TCP connect and TLS handshake run in a worker thread, so a broker that does not
+answer never stalls the loop.
+Its socket I/O is buffered (``buffered.BufferedClient``): one ``recv`` serves every packet the
+kernel holds, and what the loop turn queued (a burst of orders; a PUBACK and the state that
+follows it) goes out in one ``send`` at the end of the turn.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ from paho.mqtt.reasoncodes import ReasonCode
 
 from sitetwin.errors import SiteTwinError
 from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
+from sitetwin.fleet.vda5050.buffered import BufferedClient
 
 __all__ = ["BrokerError", "Link", "Will"]
 
@@ -165,7 +170,14 @@ class Link:
         self._misc: asyncio.TimerHandle | None = None
         self._retry: asyncio.TimerHandle | None = None
         self._delay_s = 0.0
-        c = mqtt.Client(
+        self._flush_due = False
+        self._reading = False
+        """Inside ``_readable``: what is sent now waits for the end of the read."""
+        self._connecting = False
+        """``_connect_blocking`` runs in a worker thread."""
+        self._opened: socket.socket | None = None
+        """The socket it opened, for ``_connect_done``."""
+        c = (BufferedClient if driver == "loop" else mqtt.Client)(
             CallbackAPIVersion.VERSION2,
             client_id=self.client_id,
             clean_session=True,
@@ -222,8 +234,14 @@ class Link:
             raise BrokerError(f"cannot connect to the MQTT broker at {self.broker.url}: {why}")
 
     def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
-        """Send at QoS 1; while disconnected paho queues it (owners resend on reconnect too)."""
+        """Send at QoS 1; while disconnected paho queues it (owners resend on reconnect too).
+
+        ``driver="loop"``: it goes into the socket now, so that a burst of orders flows to
+        the vehicles while the rest is still being built; sent from a message handler, it goes
+        with the PUBACKs of that read, once the read is done."""
         self._client.publish(topic, payload, qos=QOS, retain=retain)
+        if self.driver == "loop" and not self._reading:
+            self._flush()
 
     def publish_and_wait(
         self, topic: str, payload: bytes, *, retain: bool = False, timeout_s: float = 2.0
@@ -262,7 +280,7 @@ class Link:
         if self.driver == "loop":
             self._cancel_timers()
             if self._sock is not None:
-                self._client.loop_write()  # the DISCONNECT now; paho closes the socket after it
+                self._flush()  # the DISCONNECT now; paho closes (and flushes) the socket after it
         else:
             self._client.loop_stop()
         self.connected = False
@@ -306,15 +324,40 @@ class Link:
     # -- the loop as paho's network loop (driver="loop") ---------------------------------------
 
     def _try_connect(self) -> None:
+        """paho's ``reconnect`` in a worker thread: the TCP connect and the TLS handshake
+        block (up to paho's connect timeout for a broker that does not answer), the loop
+        must not. Its socket joins the loop in ``_connect_done``."""
         self._retry = None
-        if not self._started or self._sock is not None:
+        if not self._started or self._sock is not None or self._connecting:
             return
+        try:
+            future = self._loop.run_in_executor(None, self._connect_blocking)
+        except RuntimeError:  # the loop is shutting down
+            return
+        self._connecting = True
+        future.add_done_callback(self._connect_done)
+
+    def _connect_blocking(self) -> bool:
         try:
             self._client.reconnect()
         except OSError:  # refused, unreachable, TLS (ssl.SSLError is an OSError)
+            return False
+        return True
+
+    def _connect_done(self, future: asyncio.Future[bool]) -> None:
+        self._connecting = False
+        opened, self._opened = self._opened, None
+        ok = not future.cancelled() and future.exception() is None and future.result()
+        if not ok or opened is None:
             self._failed()
             self._reconnect_later()
             return
+        if not self._started:  # stopped or dropped meanwhile
+            opened.close()
+            return
+        self._sock = opened
+        self._loop.add_reader(opened, self._readable)
+        self._flush()  # the CONNECT
         if self._misc is None:
             self._misc = self._loop.call_later(1.0, self._housekeep)
 
@@ -340,10 +383,10 @@ class Link:
         self._misc = self._retry = None
 
     def _socket_open(self, client: mqtt.Client, userdata: object, sock: object) -> None:
+        """(In ``_connect_blocking``'s thread: the loop takes the socket in ``_connect_done``.)"""
         _no_delay(client, userdata, sock)
         if isinstance(sock, socket.socket):
-            self._sock = sock
-            self._loop.add_reader(sock, self._readable)
+            self._opened = sock
 
     def _socket_close(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
         if isinstance(sock, socket.socket):
@@ -356,31 +399,73 @@ class Link:
             self._loop.remove_reader(sock)
             self._loop.remove_writer(sock)
 
-    def _want_write(self, client: mqtt.Client, _userdata: object, sock: object) -> None:
-        """paho has a packet to send: send it now (as paho does without a network thread),
-        and let the loop finish it when the socket's buffer is full."""
-        if not isinstance(sock, socket.socket) or sock is not self._sock:
+    def _want_write(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
+        """paho has a packet to send: send it, with whatever else this loop turn queues, at
+        the end of the turn (``_flush``)."""
+        if not isinstance(sock, socket.socket) or sock is not self._sock or self._flush_due:
             return
-        client.loop_write()
-        if self._sock is sock and client.want_write():
+        if self._reading:
+            return  # ``_readable`` sends it when the read is done
+        try:
+            self._loop.call_soon(self._flush)
+        except RuntimeError:  # the loop is closed: we are shutting down, send it now
+            self._flush()
+            return
+        self._flush_due = True
+
+    def _flush(self) -> None:
+        self._flush_due = False
+        sock = self._sock
+        if sock is None:
+            return
+        self._client.loop_write()  # paho's queue into the buffer (and its bookkeeping)
+        self._send_buffered(sock)
+
+    def _send_buffered(self, sock: socket.socket) -> None:
+        """Into the socket; the loop finishes it when the socket's buffer is full."""
+        client = self._client
+        assert isinstance(client, BufferedClient)
+        done = client.flush()
+        if sock is not self._sock:
+            return
+        if done and not client.want_write():
+            with contextlib.suppress(ValueError, OSError):
+                self._loop.remove_writer(sock)
+        else:
             self._loop.add_writer(sock, self._write_more)
 
     def _write_more(self) -> None:
         sock = self._sock
-        self._client.loop_write()
-        if sock is not None and sock is self._sock and not self._client.want_write():
-            self._written(self._client, None, sock)
+        if sock is not None:
+            self._client.loop_write()
+            self._send_buffered(sock)
 
-    def _written(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
+    def _written(self, client: mqtt.Client, _userdata: object, sock: object) -> None:
         if isinstance(sock, socket.socket) and sock is self._sock:
+            if isinstance(client, BufferedClient) and client.pending:
+                return  # ``_send_buffered`` removes the writer once the buffer is out
             with contextlib.suppress(ValueError, OSError):
                 self._loop.remove_writer(sock)
 
     def _readable(self) -> None:
-        self._client.loop_read()
-        sock = self._sock  # TLS may hold decrypted bytes the selector cannot see
-        while isinstance(sock, ssl.SSLSocket) and sock is self._sock and sock.pending() > 0:
-            self._client.loop_read()
+        client = self._client
+        assert isinstance(client, BufferedClient)
+        sock = self._sock
+        self._reading = True
+        try:
+            client.loop_read()
+            # packets already read into the buffer, or decrypted bytes TLS holds: the selector
+            # sees neither
+            while (
+                sock is not None
+                and sock is self._sock
+                and (client.buffered or (isinstance(sock, ssl.SSLSocket) and sock.pending() > 0))
+            ):
+                client.loop_read()
+        finally:
+            self._reading = False
+        if self._sock is not None and (client.pending or client.want_write()):
+            self._flush()  # the PUBACKs, and what the handlers sent, in one go
 
     # -- paho's thread -------------------------------------------------------------------------
 

@@ -6,8 +6,9 @@ it has already (same orderId and orderUpdateId) is ignored, a lower one is rejec
 error; it drives released edges only and stops before the horizon; actions run one after the
 other (WAITING → RUNNING → FINISHED) for their ``duration`` parameter in site seconds, stretched
 by the seeded noise and by ``slow``. State goes out on every change (the changes of one instant
-in one state) and every ``state_every_s``; ``connection`` is ONLINE (retained) on connect,
-OFFLINE on a clean stop, and the broker's last will says CONNECTIONBROKEN otherwise.
+in one state) and every ``state_every_s`` (each vehicle at a phase of its own); ``connection``
+is ONLINE (retained) on connect, OFFLINE on a clean stop, and the broker's last will says
+CONNECTIONBROKEN otherwise.
 
 Disruptions: ``break_down`` (a FATAL error; running work fails), ``repair``, ``slow`` (a task
 takes longer from now on) and ``go_silent`` (drop the connection without a goodbye, or stay
@@ -111,6 +112,8 @@ class EmulatedVehicle:
         self.messages_in = 0
         self.rejected_in = 0
         self._state_due = False
+        self._answer_now = False
+        """The message being handled made this instant's changes: its state goes at once."""
 
     # -- lifecycle -----------------------------------------------------------------------------
 
@@ -281,8 +284,10 @@ class EmulatedVehicle:
         return body
 
     def publish_state(self) -> None:
-        """Send the state at the end of this turn of the loop: changes made in one instant
-        (an order accepted and the drive begun) go out as one state, with all of them."""
+        """Send the state at the end of this turn of the loop: changes made in one instant go
+        out as one state, with all of them. An order that starts a drive is answered sooner,
+        at the end of handling it (``_drive_off``): each order of a burst before the next is
+        read, not all of them after the burst."""
         if self._state_due:
             return
         try:
@@ -294,13 +299,20 @@ class EmulatedVehicle:
         loop.call_soon(self._publish_state_now)
 
     def _publish_state_now(self) -> None:
+        if not self._state_due:
+            return  # sent already, at the end of the message that changed it
         self._state_due = False
         self._send(Topic.STATE, self.state_body())
 
     async def _tick(self) -> None:
+        """The periodic state, at a phase of the vehicle's own: a fleet started together would
+        otherwise report in step, a hundred states in the same millisecond every period."""
+        every = self.config.state_every_s
+        phase = random.Random(f"{self.config.seed}:{self.config.robot}:state").random()
+        await asyncio.sleep(every * phase)
         while True:
-            await asyncio.sleep(self.config.state_every_s)
             self.publish_state()
+            await asyncio.sleep(every)
 
     # -- input ---------------------------------------------------------------------------------
 
@@ -310,6 +322,9 @@ class EmulatedVehicle:
             self._handle(topic, payload)
         except Exception:  # never let one message stop the vehicle
             log.exception("%s: error handling %s", self.config.robot, topic)
+        if self._answer_now:
+            self._answer_now = False
+            self._publish_state_now()
 
     def _error(self, kind: str, description: str, refs: dict[str, str]) -> None:
         self.rejected_in += 1
@@ -453,7 +468,26 @@ class EmulatedVehicle:
         self._node_done = -1
         self._ensure_worker()
         self._kick.set()
+        self._drive_off()
         self.publish_state()
+
+    def _drive_off(self) -> None:
+        """Begin driving now if the worker's next step will (nothing to do where the vehicle
+        stands, the next edge released and leading somewhere else): the state that confirms
+        the order says so, and can go at once (``_answer_now``). A drive of no length ends
+        in the worker's next step, whose changes (arrived, work RUNNING) go in that state."""
+        if self._arrived_actions or self._fatal():
+            return
+        edge = next((e for e in self.edges if e["sequenceId"] == self.last_seq + 1), None)
+        if edge is None or not edge["released"]:
+            return
+        end = next((n for n in self.nodes if n["sequenceId"] == edge["sequenceId"] + 1), None)
+        pos = end.get("nodePosition") if end is not None else None
+        if pos is None or math.hypot(pos["x"] - self.x, pos["y"] - self.y) == 0.0:
+            return
+        self._set_active(True)
+        self.driving = True
+        self._answer_now = True
 
     def _update(
         self, order: dict[str, Any], nodes: list[dict[str, Any]], edges: list[dict[str, Any]]
@@ -475,6 +509,8 @@ class EmulatedVehicle:
         self._add_actions(nodes[1:])
         self._ensure_worker()
         self._kick.set()
+        if self._node_done >= self.last_seq:  # the work where it stands is done (or none)
+            self._drive_off()
         self.publish_state()
 
     def _abort(self, why: str) -> None:
@@ -579,8 +615,9 @@ class EmulatedVehicle:
         pos = end.get("nodePosition")
         distance = math.hypot(pos["x"] - self.x, pos["y"] - self.y) if pos else 0.0
         self._set_active(True)
-        self.driving = True
-        self.publish_state()
+        if not self.driving:  # else ``_drive_off`` began it and the state said so
+            self.driving = True
+            self.publish_state()
         await self._elapse(distance / self.config.drive_mps, None)
         if pos:
             self.x, self.y = float(pos["x"]), float(pos["y"])
