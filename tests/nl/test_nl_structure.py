@@ -163,6 +163,25 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "One cargo robot was down for a bit but it's back up. The sprayer is down though.",
         [count("R6", -1)],
     ),
+    # --- conflicts said as "keep apart", "one at a time", "can't either", of a clause subject
+    ("fitout", "Keep the test rig away from the tiling.", [conflict("P3", "P5")]),
+    (
+        "masonry",
+        "One at a time: brick delivery or panel delivery, never both.",
+        [conflict("M1", "M6")],
+    ),
+    (
+        "facade",
+        "Sealing the joints and the roof battens can't run together, and the facade cleaning "
+        "and the battens can't either.",
+        [conflict("F4", "F2"), conflict("F5", "F2")],
+    ),
+    (
+        "fitout",
+        "Ceiling panels update: they take 3h, must be done by hour 8 and mustn't run while the "
+        "tiles are laid.",
+        [dur("P6", 3), SetDeadline(task="P6", hours=8), conflict("P6", "P5")],
+    ),
 ]
 
 

@@ -179,6 +179,14 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(CON, pattern(rf"\b{CANT}\s+overlap\b")),
+    # "keep the sprayer away from the drilling", "one at a time: X or Y, never both"
+    Spec(
+        CON,
+        pattern(
+            r"\bkeep\b(?=[^;.]{0,60}?\b(?:away\s+from|clear\s+of|apart\s+from|well\s+away)\b)"
+            r"|\bone\s+at\s+a\s+time\b|\b(?:never|not)\s+both\b(?=\s*(?:$|[.;,!)]))"
+        ),
+    ),
     Spec(
         CON,
         pattern(

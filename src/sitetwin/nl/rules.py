@@ -208,6 +208,10 @@ def _same(change: Change) -> object:
     return change
 
 
+_EITHER = re.compile(
+    r"\b(?:can't|cannot|can\s+not|mustn't|must\s+not|shouldn't|won't|may\s+not)\s+either\b"
+    r"|\bneither\s+(?:can|may|should|must)\b|\bnor\s+(?:can|may|should|must)\b"
+)
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
 _ON_TIME = re.compile(
     r"\b(?:on\s+(?:time|schedule|track)|as\s+(?:planned|scheduled)|no\s+(?:delay|longer\s+late)"
@@ -491,6 +495,8 @@ class _Reader:
         before = len(self.out)
         if not view.cues and last is not None and self._ellipsis(views, i):
             self._again(last[0], view, last[1] * CARRIED)
+        elif not view.cues and i and (pair := self._pair_again(views, i)):
+            self._pairs(pair, view, None, c.start, c.end, BASE_CONFIDENCE * CARRIED)
         self._last = self._clause(views, i, history)
         self._fallback(views, i, history, before)
         if _CORRECTION.search(c.text):
@@ -622,6 +628,16 @@ class _Reader:
         if not any(isinstance(d, Draft) for d in self.out[mark:]):
             del self.out[mark:]
             self.out.extend(saved)
+
+    def _pair_again(self, views: list[_ClauseView], i: int) -> Cue | None:
+        """ "X and Y can't run together, and X and Z can't either": the conflict before,
+        for the pair this clause names."""
+        c = views[i].clause
+        m = _EITHER.search(c.text)
+        prev = [q for q in views[i - 1].cues if q.kind is Kind.CONFLICT_ADD]
+        if m is None or not prev:
+            return None
+        return replace(prev[-1], start=c.start + m.start(), end=c.start + m.end())
 
     def _ellipsis(self, views: list[_ClauseView], i: int) -> bool:
         """ "..., and so is the wiring", "same for the painting", "the wiring too"."""
@@ -1008,6 +1024,8 @@ class _Reader:
             a, b = (ordered[j + step], ordered[j]) if leftwards else (ordered[j], ordered[j + step])
             if not _COORDINATION.match(self.text[a.end : b.start]):
                 break
+            if ordered[j + step].modifier and not anchor.modifier:
+                break  # "for the second set of windows, the frame install": a setting, not a task
             group.append(ordered[j + step])
             j += step
         return sorted(group, key=lambda m: m.start)
@@ -1074,6 +1092,12 @@ class _Reader:
             mentions = heads
         if sum(max(1, len(m.targets)) for m in mentions) < 2 and prev is not None and not prev.cues:
             mentions = [*prev.tasks, *mentions]
+        subject = [m for m in view.tasks if m.end <= lo and not m.modifier][:1]
+        one = len({t for m in mentions for t in m.targets}) == 1 and all(
+            m.targets for m in mentions
+        )
+        if cue.kind is Kind.CONFLICT_ADD and one and subject:
+            mentions = [*subject, *mentions]  # "it takes 1h, ... and mustn't run while X"
         if not mentions or sum(max(1, len(m.targets)) for m in mentions) < 2:
             return
         for m in mentions:
