@@ -1,7 +1,9 @@
 """Classes of message the f and g corpora showed the rules missing, in phrasings of our own.
 
 Robots called by what they are ("cart 2", "the suction lifter", "the big two-gripper arm",
-"the light one with the fine gripper, no heavy lift").
+"the light one with the fine gripper, no heavy lift"). A second-language engineer's grammar:
+decimal commas, "until hour 6" for "by", "since hour 2" for "from", "series" for a set,
+"1 hour and 15"; a shift start said as "we started at 7:00".
 A robot named as the reason for work, not as a change to the fleet ("the sprayer is running
 slow", "while the camera bot is out"); a speaker who gives up on a sentence ("never mind");
 a conflict lifted again ("can run together again"), read on a project that has it. None of
@@ -22,7 +24,10 @@ from sitetwin.changes import (
     RemoveConflict,
     RobotCount,
     RobotDown,
+    SetDeadline,
     SetDuration,
+    SetEarliestStart,
+    ShiftStart,
     apply,
 )
 from sitetwin.domain import Project
@@ -105,6 +110,37 @@ DESCRIBED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), DESCRIBED)
 def test_a_robot_called_by_what_it_is(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
+    (
+        "The painting will need 2,5 hours for the second layer.",
+        [SetDuration(task="T13", hours=2.5)],
+    ),
+    ("Drilling takes 1 hour and 15.", [SetDuration(task="T6", hours=1.25)]),
+    (
+        "The wiring must be finished until the hour 7.",
+        [SetDeadline(task="T12", hours=7)],
+    ),
+    (
+        "The mounting of the windows of the first series can start only since hour 3.",
+        [SetEarliestStart(task="T9", hours=3)],
+    ),
+    (
+        "For the second lot of windows, the glass move is 30 minutes late.",
+        [ShiftStart(task="T3.2", hours=0.5)],
+    ),
+    (
+        "Shift started 6:30. Inspection has to be done by 9:30, the client comes.",
+        [SetDeadline(task="T14", hours=3)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
+def test_second_language_grammar(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
 

@@ -26,8 +26,8 @@ _CLOCK = (
 _BASE = re.compile(
     rf"\bhour\s+(?:0|zero)\s*(?:=|is|:|-|was)\s*(?:at\s+)?(?P<a>{_CLOCK})(?![\w:])"
     rf"|\b(?P<b>{_CLOCK})\s*,?\s*(?:which\s+is|is|=|-)\s*(?:plan\s+)?hour\s+(?:0|zero)\b"
-    rf"|\b(?:shift|we|day|work|plan|crew|site)\s+(?:starts?|begins?|kicks?\s+off|opens?)"
-    rf"\s+at\s+(?P<c>{_CLOCK})(?![\w:])"
+    rf"|\b(?:shift|we|day|work|plan|crew|site)\s+(?:starts?|started|begins?|began|kicks?\s+off"
+    rf"|kicked\s+off|opens?|opened)\s+(?:at\s+)?(?P<c>{_CLOCK})(?![\w:])"
 )
 _AT_TIME = re.compile(
     rf"\b(?:by|before|until|till|til|at|from|after|no\s+later\s+than|not\s+before)\s+"

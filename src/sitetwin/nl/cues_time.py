@@ -262,8 +262,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:start|starts|starting|begin|begins|beginning|arrive|arrives|arriving|come"
             r"|comes|coming|get\s+(?:here|there)|show\s+up|turn\s+up|be\s+(?:here|there|on\s+site)"
-            r"|available|delivered|ready)\s+(?:at|from|after|no\s+earlier\s+than|not\s+before)\s+"
-            r"(?P<v>§TP)"
+            r"|available|delivered|ready)\s+(?:only\s+)?(?:at|from|after|since|no\s+earlier\s+than"
+            r"|not\s+before)\s+(?:the\s+)?(?P<v>§TP)"
         ),
     ),
     Spec(
@@ -296,6 +296,14 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(DL, pattern(r"\bdeadline\b[^;]{0,60}?\b(?:is|of|at|to|by|be)\s+(?P<v>§TD)")),
+    # a second-language "until" for "by": "must be finished until (the) hour 6"
+    Spec(
+        DL,
+        pattern(
+            r"\b(?:finished|done|completed|complete|concluded|terminated|ready)\s+(?:at\s+the"
+            r"\s+latest\s+)?(?:until|till)\s+(?:the\s+)?(?P<v>§TP)"
+        ),
+    ),
     Spec(DL, pattern(r"\bdue\s+(?:by|at|within|before)\s+(?P<v>§TD)")),
     Spec(
         DL,

@@ -40,12 +40,15 @@ _COPY_BEFORE = re.compile(
 _NAMED_AS_WORK = re.compile(r"\s+(?:task|job|work|activity|step|thing)s?\b")
 
 
+_SETS = r"(?:sets?|series|lots?|batch(?:es)?)"
+"""Words for a set of copies: "set", and "series", "lot", "batch" as others write it."""
 _SET = re.compile(
-    r"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:\w+[\s-]+)?sets?\b"
-    r"|sets?\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
-    r"|(?P<all>both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?sets\b)"
+    rf"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:\w+[\s-]+)?{_SETS}\b"
+    rf"|{_SETS}\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
+    rf"|(?P<all>both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?(?:sets|series|lots|batches)\b)"
 )
-"""A set of copies ("the second window set", "set 2", "both sets"): not a task word."""
+"""A set of copies ("the second window set", "set 2", "both sets", "the second series"):
+not a task word."""
 
 
 def _predicate(chunk: list[Word]) -> bool:

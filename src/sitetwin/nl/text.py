@@ -31,13 +31,20 @@ _PHRASES = {
 _PHRASE_RE = re.compile(r"\b(?:" + "|".join(re.escape(p) for p in _PHRASES) + r")(?![\w])")
 
 
+_DECIMAL_COMMA = re.compile(
+    r"(?<![\d,.])(\d{1,2}),(\d{1,2})(?=\s*(?:h|hr|hrs|hour|hours|min|mins|minutes)\b)"
+)
+"""A decimal comma ("1,5 hour", "2,5 hours"): a point to the number grammar."""
+
+
 def normalise(text: str) -> str:
     """Lower case, straight quotes and plain dashes, with exactly the length of ``text``."""
     out = []
     for ch in text.translate(_SAME_LENGTH).translate(_DASHES):
         low = ch.lower()
         out.append(low if len(low) == 1 else ch)
-    return _PHRASE_RE.sub(lambda m: _PHRASES[m.group()], "".join(out))
+    text = _DECIMAL_COMMA.sub(r"\1.\2", "".join(out))
+    return _PHRASE_RE.sub(lambda m: _PHRASES[m.group()], text)
 
 
 @dataclass(frozen=True, slots=True)
