@@ -182,6 +182,24 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "tiles are laid.",
         [dur("P6", 3), SetDeadline(task="P6", hours=8), conflict("P6", "P5")],
     ),
+    # --- robots described by a relative clause or "with both ...", joining the team
+    (
+        "case",
+        "A robot that carries only a precise parallel gripper has been borrowed.",
+        [count("R5", 1)],
+    ),
+    (
+        "big",
+        "One of the heavy robots that combine a high payload with a precise parallel gripper "
+        "has failed its self-test.",
+        [count("R2", -1)],
+    ),
+    (
+        "case",
+        "One robot with both a high payload and a precise parallel gripper will join the team.",
+        [count("R2", 1)],
+    ),
+    ("facade", "A robot that carries a nail gun will join the crew tomorrow.", [count("NB", 1)]),
 ]
 
 

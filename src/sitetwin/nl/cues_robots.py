@@ -36,7 +36,9 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|back\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier|factory)"
             r"|not\s+(?:ok|okay|usable|safe\s+to\s+use|fit\s+for\s+use)"
             r"|dropped\s+off\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid)"
-            r"|(?:would|will|did|does)\s*(?:not|n't)\s+(?:re)?(?:boot|start|power\s+on))\b"
+            r"|(?:would|will|did|does)\s*(?:not|n't)\s+(?:re)?(?:boot|start|power\s+on)"
+            r"|(?:in|en)\s+panne|out\s+of\s+function|(?:is|are|was|were|has\s+been)\s+(?:stopped"
+            r"|halted|immobili[sz]ed)|(?:give|gave|giving|hand|handed|handing)\s+(?:it\s+|them\s+)?back)\b"
         ),
     ),
     Spec(
@@ -46,6 +48,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"(?:added|rented|leased|hired|purchased|bought|brought\s+in|received|lent|loaned"
             r"|borrowed|borrowing|renting|hiring|leasing|on\s+loan)\b"
             r"|\b(?:was|were|been|got|get|being|be)\s+delivered\b"
+            r"|\b(?:will\s+|to\s+)?(?:join|joins|joined|joining)\s+(?:the|our)\s+(?:team|fleet|crew)\b"
             r"|\b(?:dropped\s+off(?!\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid))"
             r"|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"
         ),
@@ -63,7 +66,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_TOTAL,
         pattern(
             r"\b(?:(?:are|is|we're|we\s+are)\s+)?down\s+to\b"
-            r"|\b(?:now\s+have|have\s+now|now\s+got|there\s+are\s+now|now\s+there\s+are)\b"
+            r"|\b(?:now\s+have|have\s+now|now\s+got|there\s+are\s+now|now\s+there\s+are"
+            r"|now\s+we\s+have|(?<=\bnow\s)we\s+have)\b"
             r"(?=\s+(?:only\s+)?\S+\s+\S)"
             r"|\bonly\b(?=\s+\S+(?:\s+\S+){0,4}?\s+(?:left|remaining|remain|remains|working"
             r"|available|running)\b)"

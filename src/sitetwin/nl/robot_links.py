@@ -31,6 +31,7 @@ _COUNT_BEFORE = re.compile(
 _RELATIVE = frozenset({"which", "that", "who"})
 _HAVE = frozenset(
     {"has", "have", "had", "is", "are", "can", "carries", "carry", "uses", "use", "handles"}
+    | {"combine", "combines", "feature", "features", "include", "includes", "offer", "offers"}
     | {"handle", "transport", "transports", "moves", "move", "sprays", "spray"}
 )
 """After "which" / "that": the robot's description goes on ("that transport cargo")."""
@@ -42,9 +43,19 @@ _APPOSITION = re.compile(r"\s*[:(]\s*")
 
 def _appositions(text: str, found: list[RobotMention]) -> list[RobotMention]:
     """ "New arm arrived: heavy one with the standard gripper", "Bertha (the suction
-    lifter)": a robot of no clear type, described right after, is the one described."""
+    lifter)": a robot of no clear type, described right after, is the one described; a type
+    named right before its robots' ids ("both arms, R2-1 and R2-2") is those robots."""
     out: list[RobotMention] = []
-    for m in found:
+    for k, m in enumerate(found):
+        nxt = found[k + 1] if k + 1 < len(found) else None
+        if (
+            m.robot is None
+            and nxt is not None
+            and nxt.robot is not None
+            and nxt.robot_type == m.robot_type
+            and re.fullmatch(r"\s*[,(:-]\s*", text[m.end : nxt.start])
+        ):
+            continue  # "both heavy arms, R2-1 and R2-2, are back": the ids say which
         prev = out[-1] if out else None
         if (
             prev is not None
@@ -342,7 +353,10 @@ class RobotLinks(LinkIndex):
             for i, (j, n, cap) in enumerate(found)
             if not (
                 n == 1
-                and region[j][0].text.endswith("ing")
+                and (  # "carrying a camera", "a robot that carries only a precise gripper"
+                    region[j][0].text.endswith("ing")
+                    or (j > 0 and region[j - 1][0].text in _RELATIVE)
+                )
                 and i + 1 < len(found)
                 and found[i + 1][2] != cap
                 and self._object_follows(region, j + 1, found[i + 1][0])
@@ -356,8 +370,8 @@ class RobotLinks(LinkIndex):
     def _object_follows(region: list[tuple[Token, Word | None]], start: int, nxt: int) -> bool:
         """Only an article or a count stands between a verb and the next capability."""
         between = [tok.text for tok, _ in region[start:nxt]]
-        return len(between) <= 2 and all(
-            t in DETERMINERS or parse_count(t) is not None for t in between
+        return len(between) <= 3 and all(
+            t in DETERMINERS or t in ("only", "just") or parse_count(t) is not None for t in between
         )
 
     def _by_capability(

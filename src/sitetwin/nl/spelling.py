@@ -43,7 +43,7 @@ _ENGLISH = frozenset(
         farther fellows hollow auction aground insider litter seconds happens projects
         upgraded shaped shaper loving leased lasted lifted gifted turner tuned
         hauling wording wanted wanting waiting writing wiring filled trained grilled
-        started startled stolen stooped unchanged changing changed
+        started startled stolen stooped unchanged changing changed carries combines
         lifter lifters loader loaders carrier carriers hauler haulers trolley trolleys
         """,
     )
