@@ -3,7 +3,8 @@
 Robots called by what they are ("cart 2", "the suction lifter", "the big two-gripper arm",
 "the light one with the fine gripper, no heavy lift"). A second-language engineer's grammar:
 decimal commas, "until hour 6" for "by", "since hour 2" for "from", "series" for a set,
-"1 hour and 15"; a shift start said as "we started at 7:00".
+"1 hour and 15"; a shift start said as "we started at 7:00". Robots sent or given back, and a
+voice transcript's fillers ("the, uh, the two R2s").
 A robot named as the reason for work, not as a change to the fleet ("the sprayer is running
 slow", "while the camera bot is out"); a speaker who gives up on a sentence ("never mind");
 a conflict lifted again ("can run together again"), read on a project that has it. None of
@@ -32,6 +33,7 @@ from sitetwin.changes import (
 )
 from sitetwin.domain import Project
 from sitetwin.nl import interpret
+from sitetwin.nl.text import normalise
 
 
 def _conflicted() -> Project:
@@ -143,6 +145,43 @@ SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
 def test_second_language_grammar(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+GOING_AND_COMING: list[tuple[str, list[Change]]] = [
+    (
+        "we're sending one of the two cargo bots back to the hire firm",
+        [RobotCount(robot_type="R1", delta=-1)],
+    ),
+    (
+        "we have to give back one of the heavy precise arms tonight",
+        [RobotCount(robot_type="R2", delta=-1)],
+    ),
+    (
+        "so, um, we had to send one of the, uh, the two R2s back",
+        [RobotCount(robot_type="R2", delta=-1)],
+    ),
+    ("the sprayer is en panne", [RobotDown(robot="R6-1")]),
+    ("R1-2 is stopped, motor fault", [RobotDown(robot="R1-2")]),
+    ("the paint bot nozzle jammed again", [RobotDown(robot="R6-1")]),
+    ("both cargo robots, R1-1 and R1-2, are back online", [RobotCount(robot_type="R1", delta=2)]),
+    (
+        "now we have two sprayers, the new one came this morning",
+        [RobotCount(robot_type="R6", delta=1)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), GOING_AND_COMING)
+def test_a_robot_sent_away_or_back(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+def test_fillers_and_stutters_are_blanked_in_place() -> None:
+    """Offsets stay those of the original text."""
+    text = "Uh, the, uh, the wiring is late"
+    assert normalise(text) == "             the wiring is late"
+    assert len(normalise(text)) == len(text)
 
 
 NOTHING: list[str] = [

@@ -58,7 +58,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_ADDED,
         pattern(
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
-            r"|deployed|got|get|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
+            r"|deployed|got|get|getting|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
         ),
     ),

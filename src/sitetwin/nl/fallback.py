@@ -55,7 +55,8 @@ _CLASSES: dict[str, str] = {
     "down": "down broken broke dead offline fault faulty failed failure lost fewer removed "
     "withdrawn out depot workshop repair maintenance battery flat died crashed unavailable "
     "missing gone calibration charging service servicing tyre tire puncture "
-    "decommissioned recalled leak leaking reduced decreased",
+    "decommissioned recalled leak leaking reduced decreased clogged jammed cracked "
+    "tripped seized overheated",
     "added": "more extra additional another new arrived arriving arrive added joined rented "
     "hired loan borrowed delivered commissioned coming got gets received showed plus augmented "
     "reinforced expanded increased",
@@ -110,7 +111,10 @@ _UNITS_MORE = re.compile(
     rf"\b(?:by\s+)?(?P<n>{NUMBER})\s+(?:additional|extra|more|new|further)\s+"
     r"(?:units?|robots?|bots?|machines?)\b"
 )
-_FEWER = re.compile(rf"\b(?P<n>{NUMBER})\s+(?:[a-z-]+\s+){{0,4}}?(?:fewer|less)\b(?!\s+than)")
+_FEWER = re.compile(
+    rf"\b(?P<n>{NUMBER})\s+(?:[a-z-]+\s+){{0,4}}?(?:fewer|less)\b(?!\s+than)"
+    rf"|\bminus\s+(?P<m>{NUMBER})\b"
+)
 """How many fewer: "two fewer sprayers", "one cargo robot less"."""
 _LINKED = re.compile(
     r"\b(?:no\s+longer|not|aren't|isn't)\s+(?:\w+\s+)?(?:linked|tied|connected|coupled|dependent)"
@@ -218,6 +222,12 @@ def _of_robots(
     out = {k: [t for t in v if own(t)] for k, v in words.items()}
     out["added"] = [t for t in out.get("added", []) if t.text not in _BESIDE or beside(t)]
     out["down"] = [t for t in out.get("down", []) if fault(t)]
+    downs = {t.end for t in out["down"]}
+    out["back"] = [  # "the nozzle clogged again": down again, not back
+        t
+        for t in out.get("back", [])
+        if not (t.text == "again" and any(0 <= t.start - e <= 2 for e in downs))
+    ]
     return {k: v for k, v in out.items() if v}
 
 
@@ -249,8 +259,8 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
         if n is not None and n >= 1 and n == int(n):
             tok = words["down"][0]
             return [Cue(Kind.ROBOT_DOWN, tok.start, tok.end, float(n))]
-    if m3 := _FEWER.search(body):  # "we have two fewer sprayers"
-        n = parse_number(m3.group("n"))
+    if m3 := _FEWER.search(body):  # "we have two fewer sprayers", "minus one cargo robot"
+        n = parse_number(m3.group("n") or m3.group("m"))
         if n is not None and n >= 1 and n == int(n):
             return [Cue(Kind.ROBOT_DOWN, start + m3.start(), start + m3.end(), float(n))]
     words = {**words, "down": [t for t in words.get("down", []) if _down(text, start, t)]}

@@ -280,6 +280,11 @@ _ALL_QUIET = re.compile(
     r"(?:plan|schedule)))?\W*$"
 )
 """A sentence that only says "No impact.": of the whole message."""
+_SENT = re.compile(
+    r"\b(?:send|sends|sent|sending|give|gives|gave|giving|hand|hands|handed|handing|ship|shipped"
+    r"|return|returned|returning)\b(?![^;.]*\b(?:from|fixed|repaired)\b)[^;.]*$"
+)
+"""A robot sent or given back: "send one of the R2s back", "give the extra cart back"."""
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
@@ -768,6 +773,13 @@ class _Reader:
             c
             for c in cues
             if not (c.kind is Kind.ROBOT_BACK and _CALL_BACK.search(t, max(0, c.start - 20), c.end))
+        ]
+        cues = [  # "we had to send one of the two R2s back": it goes, it does not come
+            replace(c, kind=Kind.ROBOT_DOWN)
+            if c.kind is Kind.ROBOT_BACK
+            and _SENT.search(t, max(clause.start, c.start - 50), c.start)
+            else c
+            for c in cues
         ]
         tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)

@@ -37,6 +37,17 @@ _DECIMAL_COMMA = re.compile(
 """A decimal comma ("1,5 hour", "2,5 hours"): a point to the number grammar."""
 
 
+_FILLER = re.compile(r"(?<![\w'-])(?:uh+|um+|erm+|ah+|hm+)(?![\w'-])[,.]?")
+"""Spoken fillers ("the, uh, the two R2s"): blanked, so the words around them meet."""
+_STUTTER = re.compile(r"(?<![\w'-])([a-z]+,?\s+)(?=(?P<w>[a-z]+)\b)")
+"""A word said twice ("the, the two R2s", "the the wiring"): the first is blanked."""
+
+
+def _unstutter(m: re.Match[str]) -> str:
+    said = m.group(1)
+    return " " * len(said) if said.rstrip(", \t\n") == m.group("w") else said
+
+
 def normalise(text: str) -> str:
     """Lower case, straight quotes and plain dashes, with exactly the length of ``text``."""
     out = []
@@ -44,6 +55,8 @@ def normalise(text: str) -> str:
         low = ch.lower()
         out.append(low if len(low) == 1 else ch)
     text = _DECIMAL_COMMA.sub(r"\1.\2", "".join(out))
+    text = _FILLER.sub(lambda m: " " * len(m.group()), text)
+    text = _STUTTER.sub(_unstutter, text)
     return _PHRASE_RE.sub(lambda m: _PHRASES[m.group()], text)
 
 
