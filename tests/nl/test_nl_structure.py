@@ -200,6 +200,17 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         [count("R2", 1)],
     ),
     ("facade", "A robot that carries a nail gun will join the crew tomorrow.", [count("NB", 1)]),
+    (
+        "fitout",
+        "The test rig is down and we're getting one more cart.",
+        [RobotDown(robot="PT-1"), count("CT", 1)],
+    ),
+    # --- "until N hours later" is a delay, not an hour from the start
+    (
+        "masonry",
+        "The plastering crew is held up and cannot begin until two hours later than planned.",
+        [shift("M5", 2)],
+    ),
 ]
 
 

@@ -254,7 +254,7 @@ TIME_SPECS: tuple[Spec, ...] = (
             rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|arrive"
             r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site|come"
             r"|get\s+here|get\s+there|make\s+it|show\s+up|turn\s+up)\s+)?"
-            r"(?:until|till|before|b4)\s+§H(?P<v>§TD)"
+            r"(?:until|till|before|b4)\s+§H(?P<v>§TD)(?!\s+(?:later|after|behind|past))"
         ),
     ),
     Spec(
