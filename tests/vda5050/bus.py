@@ -14,7 +14,6 @@ import json
 import os
 import queue
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -28,6 +27,7 @@ import paho.mqtt.client as mqtt
 import yaml
 from paho.mqtt.enums import CallbackAPIVersion
 
+from sitetwin.bench.mqtt_procs import free_port, mosquitto_binary, wait_port
 from sitetwin.fleet.adapter import RobotReport
 from sitetwin.fleet.vda5050.adapter import VdaAdapter
 from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
@@ -44,32 +44,14 @@ NPM_DIR = Path(__file__).resolve().parent / "npm"
 
 def mosquitto_path() -> str:
     """The mosquitto binary (the session's ``broker`` fixture installs it when missing)."""
-    import shutil
-
-    found = shutil.which("mosquitto") or "/usr/sbin/mosquitto"
-    if not Path(found).exists():
+    found = mosquitto_binary()
+    if found is None:
         raise AssertionError("mosquitto is not installed: run scripts/bootstrap.sh as root")
     return found
 
 
 def password(user: str) -> str:
     return f"{user}-secret"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def wait_port(port: int, timeout_s: float = 10.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                return
-        time.sleep(0.02)
-    raise TimeoutError(f"nothing listens on port {port}")
 
 
 def new_interface() -> str:

@@ -10,21 +10,16 @@ from pathlib import Path
 
 import pytest
 
+from sitetwin.bench.mqtt_procs import mosquitto_binary
 from vda5050.bus import NPM_DIR, ROOT, Broker
-
-
-def _mosquitto() -> str | None:
-    return shutil.which("mosquitto") or (
-        "/usr/sbin/mosquitto" if Path("/usr/sbin/mosquitto").exists() else None
-    )
 
 
 @pytest.fixture(scope="session")
 def broker(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Broker]:
     """A mosquitto on free loopback ports, with users, an ACL and a TLS listener."""
-    if _mosquitto() is None:
+    if mosquitto_binary() is None:
         subprocess.run([str(ROOT / "scripts" / "bootstrap.sh")], check=False)
-    if _mosquitto() is None:
+    if mosquitto_binary() is None:
         pytest.fail("mosquitto is not installed: run scripts/bootstrap.sh as root")
     b = Broker(tmp_path_factory.mktemp("mosquitto"))
     b.start()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import time
 from typing import Any
 
 from sitetwin.fleet.adapter import TaskOrder
@@ -121,5 +122,82 @@ def test_cancel_breakdown_and_bad_messages() -> None:
         b.send(Topic.ORDER, {"orderId": "D#1"})
         assert "required property" in b.errors()[-1]
         await b.vehicle.stop()
+
+    asyncio.run(scenario())
+
+
+class _Capture:
+    """Stands in for the vehicle's link: keeps what it publishes, with the time."""
+
+    def __init__(self) -> None:
+        self.sent: list[tuple[float, str, dict[str, Any]]] = []
+
+    def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
+        del retain  # kept or not, the same message
+        self.sent.append((time.monotonic(), topic.rsplit("/", 1)[1], json.loads(payload)))
+
+    async def publish_confirmed(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
+        self.publish(topic, payload, retain=retain)
+
+    async def close(self) -> None:
+        pass
+
+    def states(self) -> list[dict[str, Any]]:
+        return [m for _, t, m in self.sent if t == "state"]
+
+
+def test_an_order_that_starts_a_drive_is_answered_before_the_next_message() -> None:
+    """One state, sent while the order is handled (not a loop turn later, after the rest of
+    a burst), says the order is taken and the drive begun; the drive adds no state of its
+    own; a release whose drive has no length is answered with the work it starts."""
+
+    async def scenario() -> None:
+        b = Bench()
+        link = _Capture()
+        b.vehicle._link = link  # type: ignore[assignment]
+        b.order("A#1", 0.5, 0)
+        assert [(s["orderUpdateId"], s["driving"]) for s in link.states()] == [(0, True)]
+        await _settle()
+        states = link.states()
+        drive, arrival = (True, "dock:R2-1"), (False, "wait:T6")
+        assert [(s["driving"], s["lastNodeId"]) for s in states] == [drive, arrival]
+        link.sent.clear()
+        b.order("A#1", 0.5, 1, start="wait:T6")  # staging and work place are one point
+        assert link.states() == []  # its changes come with the worker's next step
+        await _settle()
+        first = link.states()[0]
+        assert first["orderUpdateId"] == 1 and first["lastNodeId"] == "T6"
+        assert [a["actionStatus"] for a in first["actionStates"]] == ["RUNNING"]
+        await b.vehicle.stop()
+
+    asyncio.run(scenario())
+
+
+def test_a_fleet_reports_periodically_at_phases_of_its_own() -> None:
+    async def scenario() -> None:
+        links: list[_Capture] = []
+        vehicles = []
+        for i in range(8):
+            v = EmulatedVehicle(
+                VehicleConfig(
+                    robot=f"R2-{i + 1}",
+                    id=VehicleId("sitetwin", f"R2-{i + 1}"),
+                    robot_type="R2",
+                    state_every_s=0.4,
+                ),
+                BrokerSettings(),
+                SiteClock(10_000),
+            )
+            links.append(_Capture())
+            v._link = links[-1]  # type: ignore[assignment]
+            v._ticker = asyncio.get_running_loop().create_task(v._tick())
+            vehicles.append(v)
+        began = time.monotonic()
+        await asyncio.sleep(0.9)
+        firsts = [link.sent[0][0] - began for link in links]
+        assert all(len(link.states()) >= 2 for link in links)  # every period, each of them
+        assert max(firsts) - min(firsts) > 0.1, firsts  # not all in the same instant
+        for v in vehicles:
+            await v.stop()
 
     asyncio.run(scenario())

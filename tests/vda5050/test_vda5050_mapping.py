@@ -227,6 +227,66 @@ def test_route_gathers_at_a_staging_node_and_releases_the_work() -> None:
     assert route.work_actions == ("T1#1:0:pick", "T1#1:1:drop")
 
 
+@pytest.mark.parametrize("version", ["2.0.0", "2.1.0"])
+def test_every_shape_of_order_we_send_is_valid_against_the_schema(version: str) -> None:
+    """The adapter sends orders without checking each against the schema (a burst of them
+    costs more to check than to send): so every shape ``orders`` builds is checked here —
+    delivery and work, from a known position or only a node, with the fleet file's own
+    actions and parameters, gather and release, and a held order continued."""
+    fleet = FleetFile.model_validate(
+        {
+            "locations": {"T1 drop-off": [30.0, 4.0]},
+            "types": {
+                "R1": {
+                    "actions": [
+                        {
+                            "when": "T8",
+                            "do": [
+                                {
+                                    "type": "weld",
+                                    "blocking": "SOFT",
+                                    "share": 0.5,
+                                    "description": "weld {task}",
+                                    "parameters": {"seam": "{task}/{robot}", "s": "{duration_s}"},
+                                },
+                                {"type": "inspect", "at": "destination", "parameters": {"n": 3}},
+                            ],
+                        }
+                    ]
+                }
+            },
+        }
+    )
+    weld = TaskOrder(order_id="T8#1", task="T8", robots=("R1-1", "R1-2"), duration_hours=0.5)
+    work = TaskOrder(order_id="T6#1", task="T6", robots=("R2-1",), duration_hours=0.1)
+    rules = fleet.type_spec("R1").actions
+    routes = [
+        build_route(
+            "T1#1",
+            StartNode("dock:R1-1", 0.0, 0.0, "site"),
+            task_stops(DELIVERY, "R1-1", "T1#1", []),
+            fleet,
+        ),
+        build_route("T8#1", StartNode("dock:R1-2"), task_stops(weld, "R1-2", "T8#1", rules), fleet),
+    ]
+    first = build_route(
+        "T6#1", StartNode("n7", 1.5, -2.25), task_stops(work, "R2-1", "T6#1", []), fleet
+    )
+    routes += [
+        first,
+        build_route(
+            "T9#1", StartNode("x"), task_stops(work, "R2-1", "T9#1", []), fleet, held=first.held()
+        ),
+    ]
+    headers = Headers()
+    for route in routes:
+        for update in (route.first_update, route.release_update):
+            body = order_body(route, update)
+            check_message(
+                Topic.ORDER, headers.wrap(VehicleId("m", "s"), Topic.ORDER, version, body)
+            )
+
+
 def test_new_work_continues_a_held_order_as_its_next_update() -> None:
     """VDA 5050 2.x: an update keeps the orderId, raises orderUpdateId by one and starts at
     the last released node (its id and sequenceId); the new work is the new horizon."""

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from sitetwin.bench.mqtt_procs import BenchProcessError, free_port, wait_port
 from sitetwin.errors import InputError
 from sitetwin.fleet.adapter import TaskFinishedReport, TaskOrder
 from sitetwin.fleet.vda5050.adapter import VdaAdapter
@@ -21,11 +22,9 @@ from sitetwin.fleet.vda5050.settings import VdaSettings
 from vda5050.bus import (
     Proc,
     collect,
-    free_port,
     mosquitto_path,
     new_interface,
     run,
-    wait_port,
     write_fleet,
 )
 
@@ -98,8 +97,8 @@ class TlsBroker:
                 [mosquitto_path(), "-c", str(conf)], stdout=log, stderr=subprocess.STDOUT
             )
         try:
-            wait_port(self.port)
-        except TimeoutError:
+            wait_port(self.port, proc=self.process)
+        except BenchProcessError:
             self.stop()
             raise AssertionError((d / "mosquitto.log").read_text()) from None
 

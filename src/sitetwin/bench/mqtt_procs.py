@@ -25,7 +25,15 @@ from typing import IO
 
 from sitetwin.errors import SiteTwinError
 
-__all__ = ["BenchProcessError", "Emulator", "LocalBroker", "cpu_seconds", "free_port"]
+__all__ = [
+    "BenchProcessError",
+    "Emulator",
+    "LocalBroker",
+    "cpu_seconds",
+    "free_port",
+    "mosquitto_binary",
+    "wait_port",
+]
 
 
 class BenchProcessError(SiteTwinError):
@@ -38,22 +46,31 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _wait_port(port: int, proc: subprocess.Popen[bytes], timeout_s: float) -> None:
+def wait_port(
+    port: int, timeout_s: float = 10.0, *, proc: subprocess.Popen[bytes] | None = None
+) -> None:
+    """Return once something listens on 127.0.0.1:``port``; ``BenchProcessError`` if ``proc``
+    (the process that should) exits first or nothing listens within ``timeout_s``."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise BenchProcessError(f"mosquitto exited with code {proc.returncode}")
+        if proc is not None and proc.poll() is not None:
+            raise BenchProcessError(f"{proc.args!r} exited with code {proc.returncode}")
         with socket.socket() as s:
             if s.connect_ex(("127.0.0.1", port)) == 0:
                 return
         time.sleep(0.02)
-    raise BenchProcessError(f"mosquitto did not listen on port {port} within {timeout_s:g} s")
+    raise BenchProcessError(f"nothing listens on port {port} after {timeout_s:g} s")
+
+
+def mosquitto_binary() -> str | None:
+    """Where mosquitto is installed (Debian puts it in /usr/sbin), None if it is not."""
+    return shutil.which("mosquitto") or (
+        "/usr/sbin/mosquitto" if Path("/usr/sbin/mosquitto").exists() else None
+    )
 
 
 def _mosquitto() -> str:
-    found = shutil.which("mosquitto") or (
-        "/usr/sbin/mosquitto" if Path("/usr/sbin/mosquitto").exists() else None
-    )
+    found = mosquitto_binary()
     if found is None:
         raise BenchProcessError(
             "mosquitto is not installed (apt-get install mosquitto, or pass --broker URL)"
@@ -107,7 +124,7 @@ class LocalBroker:
             self.process = subprocess.Popen(
                 [binary, "-c", str(conf)], stdout=log, stderr=subprocess.STDOUT
             )
-        _wait_port(self.port, self.process, 10.0)
+        wait_port(self.port, 10.0, proc=self.process)
 
     def stop(self) -> None:
         if self.process is None:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import gc
 import os
 import statistics
 import tempfile
@@ -395,6 +396,7 @@ async def _bench(
         await asyncio.gather(*(asyncio.to_thread(e.wait_ready, READY_TIMEOUT_S) for e in emulators))
         await _wait_heard(adapter, robots)
         await asyncio.sleep(config.pause_s)
+        _freeze_heap()
         for k in range(1, config.rounds + 1):
             rounds.append(await _round(bench, k))
             if rounds[-1]["timed_out"]:
@@ -444,6 +446,14 @@ async def _bench(
         load_average_end=_load(),
         wall_s=round(time.monotonic() - began, 2),
     )
+
+
+def _freeze_heap() -> None:
+    """Leave what the setup made (schemas, models, the fleet) out of garbage collection from
+    now on, as a long-running server does after its start: a full collection over it took
+    30-60 ms in the middle of a burst."""
+    gc.collect()
+    gc.freeze()
 
 
 def _load() -> list[float] | None:

@@ -173,6 +173,8 @@ class Link:
         self._flush_due = False
         self._reading = False
         """Inside ``_readable``: what is sent now waits for the end of the read."""
+        self._writing = False
+        """The loop watches the socket for room to write the rest."""
         self._connecting = False
         """``_connect_blocking`` runs in a worker thread."""
         self._opened: socket.socket | None = None
@@ -239,8 +241,11 @@ class Link:
         ``driver="loop"``: it goes into the socket now, so that a burst of orders flows to
         the vehicles while the rest is still being built; sent from a message handler, it goes
         with the PUBACKs of that read, once the read is done."""
+        now = self.driver == "loop" and not self._reading
+        if now:
+            self._flush_due = True  # no flush at the end of the turn as well: we do it here
         self._client.publish(topic, payload, qos=QOS, retain=retain)
-        if self.driver == "loop" and not self._reading:
+        if now:
             self._flush()
 
     def publish_and_wait(
@@ -395,6 +400,7 @@ class Link:
                 self._sock = None
 
     def _unwatch(self, sock: socket.socket) -> None:
+        self._writing = False
         with contextlib.suppress(ValueError, OSError):  # already closed
             self._loop.remove_reader(sock)
             self._loop.remove_writer(sock)
@@ -429,10 +435,16 @@ class Link:
         if sock is not self._sock:
             return
         if done and not client.want_write():
+            self._unwrite(sock)
+        elif not self._writing:
+            self._writing = True
+            self._loop.add_writer(sock, self._write_more)
+
+    def _unwrite(self, sock: socket.socket) -> None:
+        if self._writing:
+            self._writing = False
             with contextlib.suppress(ValueError, OSError):
                 self._loop.remove_writer(sock)
-        else:
-            self._loop.add_writer(sock, self._write_more)
 
     def _write_more(self) -> None:
         sock = self._sock
@@ -444,8 +456,7 @@ class Link:
         if isinstance(sock, socket.socket) and sock is self._sock:
             if isinstance(client, BufferedClient) and client.pending:
                 return  # ``_send_buffered`` removes the writer once the buffer is out
-            with contextlib.suppress(ValueError, OSError):
-                self._loop.remove_writer(sock)
+            self._unwrite(sock)
 
     def _readable(self) -> None:
         client = self._client

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import gc
 import logging
 import signal
 from collections.abc import Callable, Sequence
@@ -138,6 +139,8 @@ async def run_emulator(
         await asyncio.gather(
             *(v.wait_connected(options.connect_timeout_s) for v in vehicles.values())
         )
+        gc.collect()
+        gc.freeze()  # what the start made stays out of collections (a full one took 30-60 ms)
         if ready is not None:
             ready(list(vehicles.values()))
         tasks = [
