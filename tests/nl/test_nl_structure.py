@@ -211,6 +211,18 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The plastering crew is held up and cannot begin until two hours later than planned.",
         [shift("M5", 2)],
     ),
+    # --- a value said anew ("the supplier says 2h now"), an order said twice ("after A and after B")
+    ("fitout", "Tiles were supposed to be 1h late, now the supplier says 2h.", [shift("P4", 2)]),
+    (
+        "masonry",
+        "Ana: bricks 30 min late\nBen: the driver says 1h now\nAna: noted",
+        [shift("M1", 1)],
+    ),
+    (
+        "facade",
+        "The scaffold inspection has to happen after the battens and after the joint sealing.",
+        [dep("F2", "F6"), dep("F4", "F6")],
+    ),
 ]
 
 

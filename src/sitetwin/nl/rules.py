@@ -121,10 +121,12 @@ _SUBJECT_KINDS = frozenset(
 )
 _CORRECTION = re.compile(
     r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
-    r"|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my))\b"
+    r"|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my)"
+    r"|(?:says|said|reckons|confirms)(?=[^.;\n]*\bnow\b)|now\s+(?:\w+\s+){0,2}says)\b"
 )
+"""Taken back, or said anew ("the driver says 2h now"): replaces what was said before."""
 _RESTATED = (
-    rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but)\s+"
+    rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but|says)\s+"
     rf"(?:(?:actually|only|really|just|now)\s+)*[+-]?\s*(?P<v>{TIME_OR_DURATION})"
 )
 _REPORTED = re.compile(r"\bi\s+(?:wrote|said|mentioned|told\s+you|reported)\s+(?:that\s+)?")
@@ -735,7 +737,8 @@ class _Reader:
                 self._subject_cue(cue, view, history, lo, hi, conf, seen)
                 last = (cue, conf)
             elif cue.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE):
-                self._dependency(cue, view, history, lo, hi, conf)
+                again = self._repeated(cue, view.cues[j - 1] if j else None, view)
+                self._dependency(cue, view, history, lo, hi, conf, again)
             elif cue.kind in (Kind.DEP_REMOVE_PAIR, Kind.CONFLICT_ADD, Kind.CONFLICT_REMOVE):
                 prev = views[i - 1] if i and views[i - 1].clause.sentence == c.sentence else None
                 self._pairs(cue, view, prev, lo, hi, conf)
@@ -1042,6 +1045,19 @@ class _Reader:
             j += step
         return sorted(group, key=lambda m: m.start)
 
+    def _repeated(self, cue: Cue, prev: Cue | None, view: _ClauseView) -> list[TaskMention]:
+        """ "X has to happen after A and after B": the second "after" is said of X too; the
+        mentions before the first one (else nothing)."""
+        if prev is None or prev.kind is not cue.kind or prev.pred_first != cue.pred_first:
+            return []
+        word = self.text[cue.start : cue.end].split()[-1:]
+        if self.text[prev.start : prev.end].split()[-1:] != word:
+            return []
+        said = [m for m in view.tasks if prev.end <= m.start and m.end <= cue.start]
+        if not said or not re.fullmatch(r"\s*,?\s*and\s+", self.text[said[-1].end : cue.start]):
+            return []
+        return [m for m in view.tasks if m.end <= prev.start][-1:]
+
     def _dependency(
         self,
         cue: Cue,
@@ -1050,9 +1066,10 @@ class _Reader:
         lo: int,
         hi: int,
         conf: float,
+        again: Sequence[TaskMention] = (),
     ) -> None:
         tasks = view.tasks
-        before = [m for m in tasks if m.start >= lo and m.end <= cue.start]
+        before = list(again) or [m for m in tasks if m.start >= lo and m.end <= cue.start]
         after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
         if not before:  # "can't *paint* till the inspection is done": the verb is the task
             before = [m for m in tasks if cue.start <= m.start and m.end <= cue.end]
