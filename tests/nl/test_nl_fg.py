@@ -4,7 +4,8 @@ Robots called by what they are ("cart 2", "the suction lifter", "the big two-gri
 "the light one with the fine gripper, no heavy lift"). A second-language engineer's grammar:
 decimal commas, "until hour 6" for "by", "since hour 2" for "from", "series" for a set,
 "1 hour and 15"; a shift start said as "we started at 7:00". Robots sent or given back, and a
-voice transcript's fillers ("the, uh, the two R2s").
+voice transcript's fillers ("the, uh, the two R2s"). A forwarded or quoted message and its
+summary are one change; "shaking" is no typo of "sharing".
 A robot named as the reason for work, not as a change to the fleet ("the sprayer is running
 slow", "while the camera bot is out"); a speaker who gives up on a sentence ("never mind");
 a conflict lifted again ("can run together again"), read on a project that has it. None of
@@ -33,6 +34,7 @@ from sitetwin.changes import (
 )
 from sitetwin.domain import Project
 from sitetwin.nl import interpret
+from sitetwin.nl.keys import slip
 from sitetwin.nl.text import normalise
 
 
@@ -182,6 +184,45 @@ def test_fillers_and_stutters_are_blanked_in_place() -> None:
     text = "Uh, the, uh, the wiring is late"
     assert normalise(text) == "             the wiring is late"
     assert len(normalise(text)) == len(text)
+
+
+QUOTED: list[tuple[str, list[Change]]] = [
+    (
+        "Fwd from the glazier:\n\n> Window frames for set 2 will be 30 min late.\n\n"
+        "So the 2nd set frame move starts half an hour late.",
+        [ShiftStart(task="T2.2", hours=0.5)],
+    ),
+    (
+        "Summary: wiring now 2.5 hours (see below).\n\n---------- Forwarded message "
+        "---------\nFrom: sparks@example.com\nWiring will take 2.5 hours tomorrow.",
+        [SetDuration(task="T12", hours=2.5)],
+    ),
+    (
+        "Driver says 'the duct delivery is an hour late' - so the duct move is an hour late.",
+        [ShiftStart(task="T5", hours=1)],
+    ),
+    (
+        "The painting, however, will need 90 minutes because of the second coat.",
+        [SetDuration(task="T13", hours=1.5)],
+    ),
+    (
+        "Drilling and wiring can't overlap; the drill rig is shaking the cables loose.",
+        [AddConflict(tasks=("T6", "T12"))],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), QUOTED)
+def test_a_change_quoted_and_summed_up_is_one(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+def test_only_neighbouring_keys_are_slips() -> None:
+    assert slip("delsyed", "delayed")  # s for a: neighbours
+    assert slip("minuts", "minutes")  # a dropped letter
+    assert not slip("shaking", "sharing")
+    assert not slip("changing", "charging")
 
 
 NOTHING: list[str] = [

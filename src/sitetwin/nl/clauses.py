@@ -31,6 +31,7 @@ _LINE = (
 _SPLIT_RE = re.compile(
     rf"(?P<end>{_SENTENCE_END}|{_LINE})|(?P<semi>;(?=\s|$))|(?P<conn>{_CONNECTORS})"
 )
+_ASIDE = re.compile(r"\s*,")
 _NEGATION_RE = re.compile(r"\b(?:not|never|no|cannot|mustn|nor)\b|n't\b")
 _TRIM = " \t\r\n,.;:!?-*>\u2022\"'()"
 _LEADING_RE = re.compile(r"^(?:(?:and|also|so|then|plus|but|yet|too|now)\b[\s,]*)+")
@@ -57,6 +58,15 @@ def _split_points(text: str) -> list[tuple[int, int, bool]]:
         whilst = m.group("conn") and m.group().strip().startswith("whil")
         if whilst and _NEGATION_RE.search(text, last, m.start()):
             continue
+        aside = m.group("conn") and m.group().strip() in ("however", "though")
+        before = text[last : m.start()].rstrip()
+        if (
+            aside
+            and _ASIDE.match(text, m.end())
+            and before.endswith(",")
+            and len(before.split()) <= 7
+        ):
+            continue  # "the glass for the first set, however, will be moved": one clause
         if m.group("end") and m.start() > 0 and text[m.start() - 1].isdigit():
             nxt = text[m.end() : m.end() + 1]
             if nxt.isdigit():

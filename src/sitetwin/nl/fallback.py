@@ -18,6 +18,7 @@ from functools import lru_cache
 from rapidfuzz.distance import OSA
 
 from sitetwin.nl.cue_base import Cue, Kind
+from sitetwin.nl.keys import slip
 from sitetwin.nl.mentions import RobotMention, TaskMention
 from sitetwin.nl.numbers import (
     DURATION,
@@ -89,7 +90,10 @@ def _classes_of(word: str) -> frozenset[str]:
         return frozenset(found)
     for name, words in _CLASSES.items():
         if any(
-            w[0] == word[0] and len(w) >= 6 and OSA.distance(word, w, score_cutoff=1) <= 1
+            w[0] == word[0]
+            and len(w) >= 6
+            and OSA.distance(word, w, score_cutoff=1) <= 1
+            and slip(word, w)
             for w in words.split()
         ):
             found.add(name)

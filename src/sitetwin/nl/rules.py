@@ -45,6 +45,7 @@ from sitetwin.nl.numbers import (
     parse_number,
     parse_timepoint,
 )
+from sitetwin.nl.quotes import quoted_spans
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
@@ -792,7 +793,8 @@ class _Reader:
         ):
             robots, tasks = self._robots_as_tasks(robots, tasks)
         body = clause.text
-        asked = clause.question or bool(_INTERROGATIVE.match(body))
+        opens = re.search(r"(?:^|[.!?\n])[\s\"'>*-]*$", t[max(0, clause.start - 40) : clause.start])
+        asked = clause.question or bool(opens and _INTERROGATIVE.match(body))  # not "..., will be"
         supposed = not request and bool(_HYPOTHETICAL.search(body))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
@@ -1305,7 +1307,8 @@ class _Reader:
         return True
 
     def result(self, backend: str) -> Interpretation:
-        return settle(self.original, self.project, backend, _once(self.out, self._recaps()))
+        items = _once(self.out, self._recaps(), quoted_spans(self.original))
+        return settle(self.original, self.project, backend, items)
 
     def _recaps(self) -> list[tuple[int, int]]:
         """Sentences that say again what was said ("as mentioned", "to confirm", "final:")."""
@@ -1321,11 +1324,14 @@ class _Reader:
 
 
 def _once(
-    items: list[Draft | Clarification], recaps: Sequence[tuple[int, int]] = ()
+    items: list[Draft | Clarification],
+    recaps: Sequence[tuple[int, int]] = (),
+    quoted: Sequence[tuple[int, int]] = (),
 ) -> list[Draft | Clarification]:
     """Each change once, as last said: a change read twice from one phrase, or said again
     where the text says it repeats itself (``recaps``: "as mentioned", "a reminder", "ok
-    final: ..."), is one; a task's amount said again with another value ("frames 2h late ...
+    final: ..."), or said both in a quote and outside it (``quoted``: a forwarded mail and
+    its summary), is one; a task's amount said again with another value ("frames 2h late ...
     only 1h late now") is the later one. A repeat not marked as one counts twice, as in the
     paper's narratives; robot counts add up."""
     out: list[Draft | Clarification] = []
@@ -1333,6 +1339,10 @@ def _once(
         if isinstance(item, Draft):
             key = _amount_of(item.change)
             adds = isinstance(item.change, RobotCount)
+
+            def echoed(d: Draft, item: Draft = item) -> bool:
+                return _overlap(d, item) or _inside(d, quoted) != _inside(item, quoted)
+
             out = [
                 d
                 for d in out
@@ -1342,14 +1352,14 @@ def _once(
                         (
                             _same(d.change) == _same(item.change)
                             and not adds
-                            and (_overlap(d, item) or _inside(item, recaps))
+                            and (echoed(d) or _inside(item, recaps))
                         )
                         or (
                             key is not None
                             and _amount_of(d.change) == key
                             and _same(d.change) != _same(item.change)
                         )
-                        or (adds and d.change == item.change and _overlap(d, item))
+                        or (adds and d.change == item.change and echoed(d))
                     )
                 )
             ]

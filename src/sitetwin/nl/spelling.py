@@ -22,6 +22,7 @@ from rapidfuzz.distance import OSA
 from sitetwin.nl.clock import plan_hours
 from sitetwin.nl.cues import cue_words
 from sitetwin.nl.homophones import sound_alikes
+from sitetwin.nl.keys import slip
 from sitetwin.nl.lexicon import GENERIC, NOT_TYPOS, PHRASE_END, STOP
 from sitetwin.nl.text import canon, synonym_words
 from sitetwin.nl.units import implied_minutes
@@ -82,7 +83,7 @@ def _fix(word: str, keep: frozenset[str]) -> str | None:
         if abs(len(target) - len(word)) > limit:
             continue
         d = OSA.distance(word, target, score_cutoff=limit)
-        if d <= limit:
+        if d <= limit and slip(word, target):
             best.append((d, target))
     if not best:
         return None
