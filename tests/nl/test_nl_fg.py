@@ -5,7 +5,9 @@ Robots called by what they are ("cart 2", "the suction lifter", "the big two-gri
 decimal commas, "until hour 6" for "by", "since hour 2" for "from", "series" for a set,
 "1 hour and 15"; a shift start said as "we started at 7:00". Robots sent or given back, and a
 voice transcript's fillers ("the, uh, the two R2s"). A forwarded or quoted message and its
-summary are one change; "shaking" is no typo of "sharing".
+summary are one change; "shaking" is no typo of "sharing". Spoken corrections ("three hours,
+sorry, three and a half", "by hour nine. No - by hour eight"), a name started again ("the
+conduit, the conduit install"), a fraction of hours in a list that gives hours.
 A robot named as the reason for work, not as a change to the fleet ("the sprayer is running
 slow", "while the camera bot is out"); a speaker who gives up on a sentence ("never mind");
 a conflict lifted again ("can run together again"), read on a project that has it. None of
@@ -223,6 +225,40 @@ def test_only_neighbouring_keys_are_slips() -> None:
     assert slip("minuts", "minutes")  # a dropped letter
     assert not slip("shaking", "sharing")
     assert not slip("changing", "charging")
+
+
+SPOKEN: list[tuple[str, list[Change]]] = [
+    (
+        "the painting, it's gonna be two hours, sorry, two and a half hours",
+        [SetDuration(task="T13", hours=2.5)],
+    ),
+    (
+        "so the duct move, they said twenty minutes late, actually no, forty. Forty minutes.",
+        [ShiftStart(task="T5", hours=2 / 3)],
+    ),
+    (
+        "wiring has to be done by hour seven. No - by hour six, sorry, six.",
+        [SetDeadline(task="T12", hours=6)],
+    ),
+    (
+        "um, the painting - scratch that - the drilling, the wall drilling, is gonna take an hour",
+        [SetDuration(task="T6", hours=1)],
+    ),
+    (
+        "hold on - ok - drilling 45 min, wiring three hours, painting 1.5",
+        [
+            SetDuration(task="T6", hours=0.75),
+            SetDuration(task="T12", hours=3),
+            SetDuration(task="T13", hours=1.5),
+        ],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SPOKEN)
+def test_spoken_corrections_and_lists(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
 
 
 NOTHING: list[str] = [

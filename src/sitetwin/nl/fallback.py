@@ -135,6 +135,8 @@ _FINE = re.compile(
 def _found(text: str, start: int, end: int) -> dict[str, list[Token]]:
     out: dict[str, list[Token]] = {}
     for tok in tokenize(text, start, end):
+        if tok.text == "hold" and re.match(r"\s+on\b", text[tok.end : tok.end + 4]):
+            continue  # "hold on - okay -": a pause, not a hold-up
         for name in _classes_of(tok.text):
             out.setdefault(name, []).append(tok)
     for m in _B4.finditer(text, start, end):  # "b4" is two tokens to ``tokenize``

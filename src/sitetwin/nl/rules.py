@@ -123,12 +123,14 @@ _SUBJECT_KINDS = frozenset(
 _CORRECTION = re.compile(
     r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
     r"|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my)"
-    r"|(?:says|said|reckons|confirms)(?=[^.;\n]*\bnow\b)|now\s+(?:\w+\s+){0,2}says)\b"
+    r"|(?:says|said|reckons|confirms)(?=[^.;\n]*\bnow\b)|now\s+(?:\w+\s+){0,2}says"
+    r"|actually\s+no|no\s+wait)\b"
 )
 """Taken back, or said anew ("the driver says 2h now"): replaces what was said before."""
 _RESTATED = (
-    rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but|says)\s+"
-    rf"(?:(?:actually|only|really|just|now)\s+)*[+-]?\s*(?P<v>{TIME_OR_DURATION})"
+    rf"\b(?:it's|it\s+is|its|actually|make\s+(?:it|that)|should\s+be|really|but|says|sorry"
+    rf"|no|i\s+mean|rather)[\s,.:;-]+(?:(?:actually|only|really|just|now|no|by)[\s,.:;-]+)*"
+    rf"[+-]?\s*(?P<v>{TIME_OR_DURATION})"
 )
 _REPORTED = re.compile(r"\bi\s+(?:wrote|said|mentioned|told\s+you|reported)\s+(?:that\s+)?")
 """The amount meant, after one said wrongly: "I said hour 8 - it's hour 9"."""
@@ -215,6 +217,8 @@ _EITHER = re.compile(
     r"\b(?:can't|cannot|can\s+not|mustn't|must\s+not|shouldn't|won't|may\s+not)\s+either\b"
     r"|\bneither\s+(?:can|may|should|must)\b|\bnor\s+(?:can|may|should|must)\b"
 )
+_OBJECT = re.compile(r"\s+(?:it|them)\b")
+_ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
 _ON_TIME = re.compile(
     r"\b(?:on\s+(?:time|schedule|track)|as\s+(?:planned|scheduled)|no\s+(?:delay|longer\s+late)"
@@ -229,11 +233,13 @@ def _named(view: _ClauseView) -> list[Named]:
     return sorted([*view.tasks, *view.robots], key=lambda m: m.start)
 
 
-def _antecedent(named: list[Named]) -> Named | None:
-    """The task or robot named last, if it was settled: what "it" stands for next."""
-    if not named:
+def _antecedent(named: list[Named], verbs: frozenset[str]) -> Named | None:
+    """The task or robot named last, if it was settled: what "it" stands for next. A bare
+    task verb ("... were *delivered* to the wrong gate") names no thing."""
+    things = [m for m in named if not (isinstance(m, TaskMention) and m.words and m.words <= verbs)]
+    if not things:
         return None
-    last = named[-1]
+    last = things[-1]
     if isinstance(last, TaskMention):
         return last if last.targets else None
     return last if last.robot or last.robot_type else None
@@ -242,6 +248,8 @@ def _antecedent(named: list[Named]) -> Named | None:
 def _pronoun(text: str, clause: Clause, antecedent: Named) -> list[Named]:
     """The clause's first pronoun as a mention of ``antecedent`` (or none)."""
     m = _PRONOUN.search(text, clause.start, clause.end)
+    if m is None and isinstance(antecedent, RobotMention):  # "add a sprayer? yes, adding one"
+        m = _ONE.search(text, clause.start, clause.end)
     if m is None:
         return []
     conf = round(antecedent.confidence * CARRIED, 3)
@@ -261,7 +269,8 @@ def _start(cue: Cue) -> int:
 
 _SELF_FIX = re.compile(
     r"[\s,.:;-]*(?:(?:no|oh|uh|um|er|wait)[\s,.-]+)*(?:sorry|i\s+mean|i\s+meant|or\s+rather"
-    r"|rather|correction)\b[\s,.:-]*(?:(?:for|to|the|it's|its|it\s+is|make\s+that|is)\s+)*"
+    r"|rather|correction|scratch\s+that)\b[\s,.:-]*(?:(?:for|to|the|it's|its|it\s+is|make\s+that"
+    r"|is)\s+)*"
 )
 """Between a thing said and the one meant instead: "the painting, no sorry, the inspection"."""
 
@@ -339,6 +348,28 @@ def _unsaid(text: str, items: list[_Item]) -> list[_Item]:
         if b is not None and a.end <= b.start and _SELF_FIX.fullmatch(text, a.end, b.start):
             continue
         out.append(a)
+    return out
+
+
+_RESTART = re.compile(r"[\s,.-]*(?:the\s+|uh\s+|um\s+)*")
+
+
+def _restarted(text: str, tasks: list[TaskMention]) -> list[TaskMention]:
+    """Without a name a speaker starts again and completes: "the conduit, the conduit
+    install", "the duct, the HVAC duct install"."""
+    out: list[TaskMention] = []
+    for i, m in enumerate(tasks):
+        nxt = tasks[i + 1] if i + 1 < len(tasks) else None
+        if (
+            nxt is not None
+            and m.words
+            and m.words < nxt.words
+            and m.end <= nxt.start
+            and "," in text[m.end : nxt.start]
+            and _RESTART.fullmatch(text, m.end, nxt.start)
+        ):
+            continue
+        out.append(m)
     return out
 
 
@@ -435,7 +466,8 @@ class _Reader:
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
-            if not (view.tasks or view.robots) and (ante := _antecedent(named)):
+            ante = _antecedent(named, self._verb_canons)
+            if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
                 view = views[i] = self._view(view.clause, view.clause.sentence in asking, ante)
             before = len(self.out)
             self._read(views, i, history, last)
@@ -454,6 +486,33 @@ class _Reader:
             last = self._last or last
             history.extend(view.tasks)
             named.extend(_named(view))
+
+    def _verb_of_pronoun(self, view: _ClauseView) -> bool:
+        """The clause has a task verb with "it" / "them" for its object ("moving them")."""
+        return any(
+            m.ambiguous
+            and m.words <= self._verb_canons
+            and m.words
+            and _OBJECT.match(self.text, m.end)
+            for m in view.tasks
+        )
+
+    def _of_pronoun(self, m: TaskMention, antecedent: TaskMention) -> TaskMention:
+        """ "The duct materials went to the wrong gate, and moving *them* ...": a bare task
+        verb whose object is a pronoun is the verb done to the thing named last."""
+        if not (m.ambiguous and m.words and m.words <= self._verb_canons):
+            return m
+        if not _OBJECT.match(self.text, m.end):
+            return m
+        decision = self.linker._decide(set(m.words | antecedent.words), set(), "primary")
+        if decision is None or len(decision[0]) != 1:
+            return m
+        members = self.linker.members(decision[0][0])
+        copies = self.linker.members(antecedent.targets[0])
+        k = copies.index(antecedent.targets[0]) if antecedent.targets[0] in copies else 0
+        target = members[k] if k < len(members) else members[0]
+        conf = round(antecedent.confidence * CARRIED, 3)
+        return TaskMention(m.start, m.end, (members[0],), (target,), conf, m.modifier, m.words)
 
     def _on_time(self, view: _ClauseView, before: int) -> None:
         """ "The duct would be 1 hour late, but ... it's on schedule": a task said to be on
@@ -501,7 +560,8 @@ class _Reader:
         view = views[i]
         c = view.clause
         before = len(self.out)
-        if not view.cues and last is not None and self._ellipsis(views, i):
+        own = _ON_TIME.search(c.text)  # "duct mats on time too" says its own state
+        if not view.cues and last is not None and not own and self._ellipsis(views, i):
             self._again(last[0], view, last[1] * CARRIED)
         elif not view.cues and i and (pair := self._pair_again(views, i)):
             self._pairs(pair, view, None, c.start, c.end, BASE_CONFIDENCE * CARRIED)
@@ -524,7 +584,10 @@ class _Reader:
             i > 0
             and len(self.out) == before
             and bool(_CORRECTION.search(views[i - 1].clause.text))
-            and compiled(_RESTATED).search(self.text, c.start, c.end) is not None
+            and (
+                compiled(_RESTATED).search(self.text, c.start, c.end) is not None
+                or compiled(DURATION).fullmatch(self.text, c.start, c.end) is not None
+            )  # "..., actually no, thirty. Thirty minutes."
         )
 
     def _unreport(self, clause: Clause, before: int) -> None:
@@ -568,6 +631,10 @@ class _Reader:
                 continue
             piece = Clause(s, e, self.text[s:e], c.sentence, c.question)
             piece_view = _ClauseView(piece, tasks, robots, [], False)
+            bare = not re.search(r"\d", piece.text)  # "..., duct mats too", not "... 2.5h too"
+            if self._last and tasks and bare and _ELLIPSIS.search(piece.text):
+                self._again(self._last[0], piece_view, self._last[1] * CARRIED)
+                continue
             self._guess(views, i, piece_view, history, None, since=before)
         self._robot_tail(views, i, history, before)
 
@@ -654,8 +721,11 @@ class _Reader:
         return bool(_ELLIPSIS.search(c.text) or re.search(r"\bso\s*$", gap))
 
     def _again(self, cue: Cue, view: _ClauseView, conf: float) -> None:
-        """The previous clause's change, for the tasks this one names."""
+        """The previous clause's change, for the tasks this one names ("..., tiles too": a
+        late thing is its delivery, as when said in full)."""
         for m in view.tasks:
+            if cue.kind in _LATE_KINDS:
+                m = self._material(m, view.clause.start)
             if m.ambiguous:
                 self.ask_task(m)
                 continue
@@ -697,14 +767,22 @@ class _Reader:
         return True
 
     def _correct_amount(self, clause: Clause) -> None:
-        """ "Correction: 2 hours": the last change said, with the amount now given."""
+        """ "Correction: 2 hours": the last change said, with the amount now given ("no -
+        by hour eight": an hour of the plan for a deadline or an earliest start)."""
         m = compiled(DURATION).search(self.text, clause.start, clause.end)
         drafts = [d for d in self.out if isinstance(d, Draft)]
         d = parse_duration(m.group()) if m else None
-        if d is None or not drafts:
+        change = drafts[-1].change if drafts else None
+        if isinstance(change, SetEarliestStart | SetDeadline):
+            point = compiled(TIME_OR_DURATION).search(self.text, clause.start, clause.end)
+            hours = parse_timepoint(point.group()) if point else None
+            if hours is not None:
+                new_point = change.model_copy(update={"hours": hours})
+                self.emit(new_point, (clause.start, clause.end), drafts[-1].confidence * CARRIED)
             return
-        change = drafts[-1].change
-        if isinstance(change, SetDuration | SetEarliestStart | SetDeadline):
+        if d is None or change is None:
+            return
+        if isinstance(change, SetDuration):
             new: Change = change.model_copy(update={"hours": d.hours})
         elif isinstance(change, ShiftStart):
             new = change.model_copy(update={"hours": d.hours if change.hours >= 0 else -d.hours})
@@ -764,6 +842,8 @@ class _Reader:
             carried = _pronoun(t, clause, antecedent)
             tasks = [m for m in carried if isinstance(m, TaskMention)]
             robots = [m for m in carried if isinstance(m, RobotMention)]
+        elif isinstance(antecedent, TaskMention):
+            tasks = [self._of_pronoun(m, antecedent) for m in tasks]
         if any(not self._bare_verb(m) for m in tasks):  # "the start of X has *moved* 3 h later"
             tasks = [m for m in tasks if not self._bare_verb(m)]
         cues = [
@@ -785,7 +865,7 @@ class _Reader:
             else c
             for c in cues
         ]
-        tasks, cues = _unsaid(t, tasks), _unsaid(t, cues)
+        tasks, cues = _restarted(t, _unsaid(t, tasks)), _unsaid(t, cues)
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
         robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
         if any(c.kind in _WORK_KINDS for c in cues) and not any(

@@ -36,6 +36,14 @@ _TAKES = re.compile(
 """A bare number as the length of work is hours: "the duct install itself takes 2.5"."""
 
 
+_LISTED = re.compile(
+    r"(?<=[a-z])\s+(?P<n>\d{1,2}\.\d{1,2}|(?:one|two|three|four|five|six|\d)\s+and\s+a\s+half)"
+    r"(?=\s*(?:$|[,.;!)]))"
+)
+"""A fraction of hours after a task in a list that gives hours ("duct 3hrs. framing 2.5")."""
+_HOURS_SAID = re.compile(r"\d\s*(?:h|hr|hrs)\b|\bhours\b|\b(?:an?|one)\s+hour\b")
+
+
 def implied_minutes(text: str) -> list[tuple[int, int, str]]:
     """``(end, end, unit)`` after each bare number of ``text`` whose unit goes unsaid."""
     out: list[tuple[int, int, str]] = []
@@ -45,4 +53,6 @@ def implied_minutes(text: str) -> list[tuple[int, int, str]]:
             if n is not None and n >= _SMALLEST and n == int(n):
                 out.append((m.end("n"), m.end("n"), " min"))
     out.extend((m.end("n"), m.end("n"), " h") for m in _TAKES.finditer(text))
+    if _HOURS_SAID.search(text):
+        out.extend((m.end("n"), m.end("n"), " hours") for m in _LISTED.finditer(text))
     return sorted(set(out))
