@@ -20,6 +20,7 @@ from sitetwin.changes import (
     RobotDown,
     SetDeadline,
     SetDuration,
+    SetEarliestStart,
     ShiftStart,
     apply,
 )
@@ -211,7 +212,7 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The plastering crew is held up and cannot begin until two hours later than planned.",
         [shift("M5", 2)],
     ),
-    # --- a value said anew ("the supplier says 2h now"), an order said twice ("after A and after B")
+    # --- a value said anew ("the supplier says 2h now"); "after A and after B"
     ("fitout", "Tiles were supposed to be 1h late, now the supplier says 2h.", [shift("P4", 2)]),
     (
         "masonry",
@@ -222,6 +223,24 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "facade",
         "The scaffold inspection has to happen after the battens and after the joint sealing.",
         [dep("F2", "F6"), dep("F4", "F6")],
+    ),
+    # --- "X too" in a list, a thing said to be on time too, "til", "adding one", "moving them"
+    (
+        "fitout",
+        "pipes 1h late, tiles too. same truck",
+        [shift("P1", 1), shift("P4", 1)],
+    ),
+    ("masonry", "Bricks 1h late. Drywall panels on time too.", [shift("M1", 1)]),
+    (
+        "facade",
+        "The facade cleaning can't start til hour 5.",
+        [SetEarliestStart(task="F5", hours=5)],
+    ),
+    ("fitout", "Should we rent a ceiling lifter? Decided: yes, renting one.", [count("CL", 1)]),
+    (
+        "masonry",
+        "The drywall panels went to the wrong gate, and delivering them will start an hour late.",
+        [shift("M6", 1)],
     ),
 ]
 

@@ -254,7 +254,7 @@ TIME_SPECS: tuple[Spec, ...] = (
             rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|arrive"
             r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site|come"
             r"|get\s+here|get\s+there|make\s+it|show\s+up|turn\s+up)\s+)?"
-            r"(?:until|till|before|b4)\s+§H(?P<v>§TD)(?!\s+(?:later|after|behind|past))"
+            r"(?:until|till|til|before|b4)\s+§H(?P<v>§TD)(?!\s+(?:later|after|behind|past))"
         ),
     ),
     Spec(
@@ -271,21 +271,21 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:pushed|moved|postponed|delayed|rescheduled|shifted|deferred|put\s+off|moves"
             r"|slides|slid|slips|slipped|goes|went|shifts)"
-            r"(?:\s+back)?\s+(?:to|until|till)\s+(?P<v>§TP)"
+            r"(?:\s+back)?\s+(?:to|until|till|til)\s+(?P<v>§TP)"
         ),
     ),
     Spec(
         E,
         pattern(
             r"\b(?:move|push|postpone|delay|reschedule|shift|defer|put\s+off)\s+"
-            r"(?:[a-z0-9.'-]+\s+){1,5}?(?:back\s+)?(?:to|until|till)\s+(?P<v>§TP)"
+            r"(?:[a-z0-9.'-]+\s+){1,5}?(?:back\s+)?(?:to|until|till|til)\s+(?P<v>§TP)"
         ),
     ),
     Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
     Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
     # "new ETA for the glass is hour 3": it can start no earlier
     Spec(E, pattern(r"\beta\b[^;.]{0,40}?\b(?:is|now|at|of|to|=|:)\s*(?P<v>§TP)")),
-    Spec(E, pattern(r"\bwait(?:s|ing)?\s+(?:until|till)\s+(?P<v>§TP)")),
+    Spec(E, pattern(r"\bwait(?:s|ing)?\s+(?:until|till|til)\s+(?P<v>§TP)")),
     Spec(
         DL,
         pattern(

@@ -27,6 +27,8 @@ from sitetwin.nl.text import Token, canon, synonym_words, tokenize
 
 __all__ = ["ROBOT_WORDS", "Group", "LinkIndex", "Word", "canons_of", "words_of"]
 
+_CONJUNCTIONS = frozenset({"til", "till", "until", "unless", "whilst"})
+"""Words that are never a name, whatever a name stems to ("til" is the stem of "tiles")."""
 _FUZZY_CUTOFF = 82.0
 _LOOKUPS = 50_000
 ROBOT_WORDS = ("robot", "bot", "arm")
@@ -275,7 +277,7 @@ class LinkIndex:
         return None if found is None else Word(token, found[0], found[1])
 
     def _lookup(self, w: str) -> tuple[tuple[str, ...], float] | None:
-        if w in GAP_WORDS or w.isdigit():
+        if w in GAP_WORDS or w in _CONJUNCTIONS or w.isdigit():
             return None
         if known := self._known(w):
             return known, 1.0
