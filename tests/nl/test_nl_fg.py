@@ -145,6 +145,25 @@ SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
 ]
 
 
+SECOND_LANGUAGE += [
+    ("The painting can be anticipated of 15 minutes.", [ShiftStart(task="T13", hours=-0.25)]),
+    (
+        "The glass of the first series arrives with 20 minutes of retard.",
+        [ShiftStart(task="T3", hours=1 / 3)],
+    ),
+    (
+        "The move of the conduit can begin 30 minutes before than planned.",
+        [ShiftStart(task="T1", hours=-0.5)],
+    ),
+    ("wiring has to be done b4 hr 6", [SetDeadline(task="T12", hours=6)]),
+    ("pls push painting back by half hr if poss", [ShiftStart(task="T13", hours=0.5)]),
+    (
+        "glass for both sets 40 min late",
+        [ShiftStart(task="T3", hours=2 / 3), ShiftStart(task="T3.2", hours=2 / 3)],
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
 def test_second_language_grammar(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())

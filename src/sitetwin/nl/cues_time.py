@@ -218,7 +218,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"(?P<v>§D)\s+(?:early|earlier|ahead(?:\s+of\s+schedule)?|sooner|in\s+advance"
-            r"|before\s+schedule)\b"
+            r"|before\s+schedule|before\s+than\s+(?:planned|scheduled|foreseen|expected)"
+            r"|before(?=\s*(?:$|[,;.])))\b"
         ),
         sign=-1,
     ),
@@ -226,6 +227,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"\b(?:brought\s+forward|moved\s+(?:up|forward)|pulled\s+forward|advanced"
+            r"|anticipated(?:\s+of)?"
             r"|ahead(?:\s+of\s+schedule)?|earlier|early|sooner)\s+(?:by\s+)?§H(?P<v>§D)"
         ),
         sign=-1,
@@ -290,7 +292,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         DL,
         pattern(
             rf"\b{MODAL}\s+(?:be\s+)?(?:(?!delayed|postponed|pushed|late|moved|brought|held|set"
-            r"|started|start|begin|wait|take|last)[a-z0-9.'-]+\s+){0,6}?(?:by|within|before"
+            r"|started|start|begin|wait|take|last)[a-z0-9.'-]+\s+){0,6}?(?:by|within|before|b4"
             r"|no\s+later\s+than"
             r"|in\s+under|inside)\s+§H(?P<v>§TD)"
         ),

@@ -38,8 +38,8 @@ __all__ = ["fallback_cues", "fallback_words", "per_item"]
 _CLASSES: dict[str, str] = {
     "delay": "late later delay delayed behind postpone postponed push pushed slip slipped "
     "defer deferred hold held overdue lag lagging overran overrun eta wait waiting setback "
-    "stuck pushback",
-    "early": "early earlier sooner ahead forward advance advanced",
+    "stuck pushback retard retarded",
+    "early": "early earlier sooner ahead forward advance advanced anticipated anticipate",
     "more": "more longer extra additional slower overtime",
     "less": "less shorter quicker faster fewer saves saving",
     "duration": "take takes taking took last lasts need needs run runs estimate estimated "

@@ -103,7 +103,7 @@ _DURATION_NAMED = (
     r"|(?P<a4>\d+)h(?P<m4>\d\d)"
     rf"|(?P<a9>{_N})\s*-?\s*{_H}\s+(?:and\s+)?(?P<m9>[1-5]\d)(?=\s*(?:$|[,.;!)]|and\b|because\b|bc\b))"
     r"|(?P<full>(?:a\s+)?full\s+hour)"
-    r"|(?P<half>half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?hour|half\s+of\s+an\s+hour)"
+    r"|(?P<half>half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?(?:hour|hr)|half\s+of\s+an\s+hour)"
     r"|(?P<tq>three[\s-]quarters?\s+of\s+an\s+hour)"
     r"|(?P<ah>another\s+hour)"
     r"|(?P<q>(?:(?:a|one)[\s-]+)?quarter(?:\s+of)?(?:\s+an)?[\s-]+hour)"
@@ -131,7 +131,7 @@ _HOURS = rf"\s*-?\s*{_X}?{_H}"
 _MINUTES = rf"\s*-?\s*{_X}?{_M}"
 _FIXED = (
     r"\d+h\d\d|(?:a\s+)?full\s+hour"
-    r"|half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?hour|half\s+of\s+an\s+hour"
+    r"|half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?(?:hour|hr)|half\s+of\s+an\s+hour"
     r"|three[\s-]quarters?\s+of\s+an\s+hour|another\s+hour"
     r"|(?:(?:a|one)[\s-]+)?quarter(?:\s+of)?(?:\s+an)?[\s-]+hour"
 )
@@ -170,7 +170,7 @@ _ORDINAL = rf"(?:{_alt(_ORDINALS)}|\d+(?:st|nd|rd|th))"
 _START = r"(?:start|beginning|kick-?off|shift|project|day|plan|schedule|work)"
 _TIMEPOINT_NAMED = (
     r"(?:"
-    rf"hour\s+(?P<n>{NUMBER})"
+    rf"(?:hour|hr)\s+(?P<n>{NUMBER})"
     rf"|(?:the\s+)?(?P<o>{_ORDINAL})\s+hour"
     rf"|(?P<d>{DURATION})\s+(?:from|after|into)\s+(?:the\s+)?{_START}"
     rf"|the\s+first\s+(?P<d2>{DURATION})"
@@ -181,7 +181,7 @@ TIMEPOINT = rf"(?:\b{_plain(_TIMEPOINT_NAMED)})"
 """A point of plan time in hours from the start: ``hour 6``, ``2 hours into the shift``."""
 
 TIME_OR_DURATION = (
-    rf"(?:\b(?:hour\s+{NUMBER}|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
+    rf"(?:\b(?:(?:hour|hr)\s+{NUMBER}|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
     rf"|(?:the\s+first\s+)?{DURATION}(?:\s+(?:from|after|into)\s+(?:the\s+)?{_START})?)(?![\w]))"
 )
 """After "until" or "within" a bare duration also names a point of plan time: ``TIMEPOINT``

@@ -79,6 +79,11 @@ _CALLED_OFF = re.compile(
     r"|fell\s+through|(?:is|are)\s+off\s+the\s+table)\b"
 )
 """A plan said to be dropped: "the extra sprayer we talked about is not happening"."""
+_POLITE_IF = re.compile(
+    r"\bif\s+(?:poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
+    r"|convenient|at\s+all\s+possible)\b"
+)
+"""A polite "if" that supposes nothing: "move the inspection earlier if poss"."""
 _POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please|pls|plz)\b")
 _REQUEST_IF = re.compile(
     r"\b(?:appreciate(?:d)?(?:\s+it)?|grateful|thankful|obliged|pleased|glad|happy|helpful)"
@@ -875,7 +880,7 @@ class _Reader:
         body = clause.text
         opens = re.search(r"(?:^|[.!?\n])[\s\"'>*-]*$", t[max(0, clause.start - 40) : clause.start])
         asked = clause.question or bool(opens and _INTERROGATIVE.match(body))  # not "..., will be"
-        supposed = not request and bool(_HYPOTHETICAL.search(body))
+        supposed = not request and bool(_HYPOTHETICAL.search(_POLITE_IF.sub(" ", body)))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
         skipped = skipped or bool(_CALLED_OFF.search(body))
@@ -1058,9 +1063,13 @@ class _Reader:
         work = self.linker.members(m.targets[0]) if m.targets else []
         k = work.index(m.targets[0]) if m.targets and m.targets[0] in work else 0
         target = copies[k] if k < len(copies) else moves[0]
-        if not m.targets:  # "2nd set frames late": the set says which delivery
-            target = self.linker.set_copy(self.text, clause_start, moves[0], m.end) or target
-        return TaskMention(m.start, m.end, m.candidates, (target,), 0.75, m.modifier, m.words)
+        targets: tuple[str, ...] = (target,)
+        if not m.targets:  # "2nd set frames late", "both sets of frames": the set says which
+            targets = self.linker.set_copies(self.text, clause_start, moves[0], m.end) or targets
+        if len(m.targets) > 1 and all(t in work for t in m.targets):  # "both sets of frames"
+            at = [work.index(t) for t in m.targets]
+            targets = tuple(copies[i] for i in at if i < len(copies)) or targets
+        return TaskMention(m.start, m.end, m.candidates, targets, 0.75, m.modifier, m.words)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
         task = self.project.tasks[tid]

@@ -246,8 +246,12 @@ class TaskLinks(LinkIndex):
 
     def set_copy(self, text: str, clause_start: int, tid: str, e: int) -> str | None:
         """The copy of ``tid``'s group a set said near ``e`` means, if one is said."""
-        copy = self._set_copy(text, clause_start, e, self._groups[self._group_of.get(tid, tid)])
+        copy = self.set_copies(text, clause_start, tid, e)
         return copy[0] if len(copy) == 1 else None
+
+    def set_copies(self, text: str, clause_start: int, tid: str, e: int) -> tuple[str, ...]:
+        """The copies of ``tid``'s group a set said near ``e`` means ("both sets": all)."""
+        return self._set_copy(text, clause_start, e, self._groups[self._group_of.get(tid, tid)])
 
     def _set_copy(
         self, text: str, clause_start: int, e: int, g: Group, s: int | None = None
