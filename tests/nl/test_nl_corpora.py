@@ -1,9 +1,11 @@
 """Three hand-written corpora by authors who never saw the rules (emails and minutes in
 ``messages_a``; terse texts, typos and voice notes in ``messages_b``; voice dictation,
 non-native English, formal client letters, robot technicians' logs and end-of-shift
-summaries in ``messages_c``), read as the paper scores: robot down/up count as their
-type's number change of -1/+1. These are the authors' tune parts; their held-out parts are
-not in the repository.
+summaries in ``messages_c``; supplier notices, Slack threads, radio logs, quoted mails,
+paper-style narratives with capability descriptions and hard distractors in
+``messages_de``, the former ``bench/corpora/fresh.jsonl`` of authors d and e), read as the
+paper scores: robot down/up count as their type's number change of -1/+1. These are the
+authors' tune parts; their held-out parts are not in the repository.
 
 The messages the rules still get wrong are listed in ``MISSES`` and marked as strict
 expected failures, so a fix shows up as an unexpected pass and the list must shrink.
@@ -25,8 +27,10 @@ from sitetwin.bench.narratives.messages import (
 from sitetwin.nl import interpret
 
 DATA = Path(__file__).parent / "data"
-CORPORA = ("messages_a.jsonl", "messages_b.jsonl", "messages_c.jsonl")
+CORPORA = ("messages_a.jsonl", "messages_b.jsonl", "messages_c.jsonl", "messages_de.jsonl")
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.96, "e": 0.91}
+"""Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
         "a-0017",
@@ -42,6 +46,25 @@ MISSES = frozenset(
         "c-0058",
         "c-0066",
         "c-0085",
+        # messages_de: tuned on in round 5
+        "d-0020",
+        "d-0032",
+        "d-0061",
+        "d-0065",
+        "d-0137",
+        "e-0020",
+        "e-0023",
+        "e-0026",
+        "e-0040",
+        "e-0042",
+        "e-0047",
+        "e-0049",
+        "e-0084",
+        "e-0100",
+        "e-0127",
+        "e-0137",
+        "e-0139",
+        "e-0141",
     ]
 )
 
@@ -49,6 +72,14 @@ MISSES = frozenset(
 def _case(m: Message) -> object:
     marks = [pytest.mark.xfail(strict=True, reason="not read right yet")] if m.id in MISSES else []
     return pytest.param(m, id=m.id, marks=marks)
+
+
+def _right(message: Message) -> bool:
+    project = project_for(message)
+    result = interpret(message.text, project)
+    return Counter(paper_keys(result.change_list, project)) == Counter(
+        paper_keys(message.expected, project)
+    )
 
 
 @pytest.mark.parametrize("message", [_case(m) for m in MESSAGES])
@@ -59,7 +90,14 @@ def test_corpus_message(message: Message) -> None:
     assert got == Counter(paper_keys(message.expected, project)), result.questions
 
 
+@pytest.mark.parametrize("author", sorted(THRESHOLDS))
+def test_corpus_rate(author: str) -> None:
+    mine = [m for m in MESSAGES if m.id.startswith(f"{author}-")]
+    rate = sum(_right(m) for m in mine) / len(mine)
+    assert rate >= THRESHOLDS[author], f"{author}: {rate:.1%}"
+
+
 def test_corpora_are_whole() -> None:
-    assert len(MESSAGES) == 340
+    assert len(MESSAGES) == 640
     assert len({m.id for m in MESSAGES}) == len(MESSAGES)
     assert {m.id for m in MESSAGES} >= MISSES
