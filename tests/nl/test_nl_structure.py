@@ -242,6 +242,17 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The drywall panels went to the wrong gate, and delivering them will start an hour late.",
         [shift("M6", 1)],
     ),
+    # --- hour 0 said after the clock time; "hour one and a half"
+    (
+        "fitout",
+        "Crew in at 6:30 - that's hour 0 for the planner. Tiles can't be delivered before 9:30.",
+        [SetEarliestStart(task="P4", hours=3)],
+    ),
+    (
+        "facade",
+        "The facade cleaning can't start before hour one and a half.",
+        [SetEarliestStart(task="F5", hours=1.5)],
+    ),
 ]
 
 

@@ -25,7 +25,8 @@ _CLOCK = (
 )
 _BASE = re.compile(
     rf"\bhour\s+(?:0|zero)\s*(?:=|is|:|-|was)\s*(?:at\s+)?(?P<a>{_CLOCK})(?![\w:])"
-    rf"|\b(?P<b>{_CLOCK})\s*,?\s*(?:which\s+is|is|=|-)\s*(?:plan\s+)?hour\s+(?:0|zero)\b"
+    rf"|\b(?P<b>{_CLOCK})\s*[,(]?\s*(?:-+\s*)?(?:which\s+is|that's|that\s+is|is|=|-)\s*"
+    r"(?:(?:the|our|plan|planner's)\s+)?hour\s+(?:0|zero)\b"
     rf"|\b(?:shift|we|day|work|plan|crew|site)\s+(?:starts?|started|begins?|began|kicks?\s+off"
     rf"|kicked\s+off|opens?|opened)\s+(?:at\s+)?(?P<c>{_CLOCK})(?![\w:])"
 )

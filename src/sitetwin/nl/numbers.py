@@ -170,7 +170,7 @@ _ORDINAL = rf"(?:{_alt(_ORDINALS)}|\d+(?:st|nd|rd|th))"
 _START = r"(?:start|beginning|kick-?off|shift|project|day|plan|schedule|work)"
 _TIMEPOINT_NAMED = (
     r"(?:"
-    rf"(?:hour|hr)\s+(?P<n>{NUMBER})"
+    rf"(?:hour|hr)\s+(?P<n>{NUMBER})(?:\s+and\s+a\s+(?P<f>half|quarter))?"
     rf"|(?:the\s+)?(?P<o>{_ORDINAL})\s+hour"
     rf"|(?P<d>{DURATION})\s+(?:from|after|into)\s+(?:the\s+)?{_START}"
     rf"|the\s+first\s+(?P<d2>{DURATION})"
@@ -181,7 +181,7 @@ TIMEPOINT = rf"(?:\b{_plain(_TIMEPOINT_NAMED)})"
 """A point of plan time in hours from the start: ``hour 6``, ``2 hours into the shift``."""
 
 TIME_OR_DURATION = (
-    rf"(?:\b(?:(?:hour|hr)\s+{NUMBER}|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
+    rf"(?:\b(?:(?:hour|hr)\s+{NUMBER}(?:\s+and\s+a\s+(?:half|quarter))?|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
     rf"|(?:the\s+first\s+)?{DURATION}(?:\s+(?:from|after|into)\s+(?:the\s+)?{_START})?)(?![\w]))"
 )
 """After "until" or "within" a bare duration also names a point of plan time: ``TIMEPOINT``
@@ -344,8 +344,10 @@ def parse_timepoint(text: str) -> float | None:
     s = text.strip()
     if m := _full(_TIMEPOINT_NAMED).fullmatch(s):
         g = m.groupdict()
-        if g["n"]:
-            return parse_number(g["n"])
+        if g["n"]:  # "hour one and a half"
+            n = parse_number(g["n"])
+            part = {"half": 0.5, "quarter": 0.25}.get(g["f"] or "", 0.0)
+            return None if n is None else n + part
         if g["o"]:
             o = parse_ordinal(g["o"])
             return None if o is None else float(o)
