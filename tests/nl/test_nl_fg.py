@@ -280,6 +280,53 @@ def test_spoken_corrections_and_lists(text: str, expected: list[Change]) -> None
     assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
 
 
+EMAILS: list[tuple[str, list[Change]]] = [
+    (
+        "We're lending one of the two cargo bots to the Northside job tomorrow.",
+        [RobotCount(robot_type="R1", delta=-1)],
+    ),
+    (
+        "We will have an extra cargo robot on site from Monday, courtesy of the supplier.",
+        [RobotCount(robot_type="R1", delta=1)],
+    ),
+    (
+        "The client would prefer that drilling and painting are not happening together.",
+        [AddConflict(tasks=("T6", "T13"))],
+    ),
+    (
+        "Both sets of window frames take 75 minutes each to fit this time.",
+        [SetDuration(task="T8", hours=1.25), SetDuration(task="T8.2", hours=1.25)],
+    ),
+    ("Wiring is now reckoned at 3 hours per the electrician.", [SetDuration(task="T12", hours=3)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), EMAILS)
+def test_email_phrasings(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _same(result.change_list, expected, case_study()), (result.change_list, result.questions)
+
+
+UNSURE: list[str] = [
+    "Supplier says 'glass delayed 45 min' - no idea which delivery they mean, checking.",
+    "The framers will be an hour late; not sure which one is meant, the duct or the windows.",
+]
+
+
+@pytest.mark.parametrize("text", UNSURE)
+def test_a_writer_unsure_which_task_is_asked(text: str) -> None:
+    result = interpret(text, case_study())
+    assert result.change_list == []
+    assert result.questions
+
+
+def test_asking_about_something_else_is_not_unsure() -> None:
+    text = "Painting takes 2 hours. They also asked about colours, which is not our call."
+    assert _same(
+        interpret(text, case_study()).change_list, [SetDuration(task="T13", hours=2)], case_study()
+    )
+
+
 NOTHING: list[str] = [
     "Charlie One, Base, copy that, out.",
     "the hoist is out so the carts have to go round by the ramp",

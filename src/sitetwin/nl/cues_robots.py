@@ -38,7 +38,9 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|dropped\s+off\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid)"
             r"|(?:would|will|did|does)\s*(?:not|n't)\s+(?:re)?(?:boot|start|power\s+on)"
             r"|(?:in|en)\s+panne|out\s+of\s+function|(?:is|are|was|were|has\s+been)\s+(?:stopped"
-            r"|halted|immobili[sz]ed)|(?:give|gave|giving|hand|handed|handing)\s+(?:it\s+|them\s+)?back)\b"
+            r"|halted|immobili[sz]ed)|(?:give|gave|giving|hand|handed|handing)\s+(?:it\s+|them\s+)?back"
+            r"|(?:send|sending|sent|lend|lending|lent)\s+(?:[\w-]+\s+){0,8}?(?:over\s+)?to\s+(?:the\s+"
+            r"|another\s+|a\s+different\s+|our\s+)?(?:[\w-]+\s+){0,2}(?:site|job|project))\b"
         ),
     ),
     Spec(
@@ -60,6 +62,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
             r"|deployed|got|get|getting|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
+            r"|\b(?:will|we'll|we\s+will|we're\s+going\s+to)\s+have\b(?=[^.;]*\bon\s+site\b)"
         ),
     ),
     Spec(

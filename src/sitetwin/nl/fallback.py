@@ -362,7 +362,9 @@ def _time_cues(
 
 
 _EACH_BEFORE = re.compile(r"\b\d+\s+[a-z]+,?\s+(?:each|every\s+one)\s+(?:\w+\s+)?$")
-_EACH_AFTER = re.compile(r"\s*per\s+(?!hour|set\b|sets\b|task\b|job\b)[a-z]+\b")
+_EACH_AFTER = re.compile(
+    r"\s*per\s+(?!hour|set\b|sets\b|task\b|job\b|the\b|our\b|their\b|his\b|her\b|my\b)[a-z]+\b"
+)
 
 
 def per_item(text: str, start: int, end: int) -> bool:

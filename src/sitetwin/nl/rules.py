@@ -28,6 +28,7 @@ from sitetwin.changes import (
     SetEarliestStart,
     ShiftStart,
 )
+from sitetwin.changes.apply import describe
 from sitetwin.domain.models import Project
 from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
@@ -49,6 +50,7 @@ from sitetwin.nl.quotes import quoted_spans
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
+from sitetwin.nl.unsure import says_unsure
 
 __all__ = ["interpret_rules"]
 
@@ -77,6 +79,7 @@ _CALLED_OFF = re.compile(
     r"\b(?:(?:is|are|was|were)(?:\s+not|n't)\s+(?:happening|going\s+ahead|coming)"
     r"|won't\s+(?:happen|be\s+happening)|(?:is|are|was|were|been)\s+(?:called\s+off|cancell?ed)"
     r"|fell\s+through|(?:is|are)\s+off\s+the\s+table)\b"
+    r"(?!\s+(?:together|at\s+the\s+same\s+time|simultaneously|in\s+parallel|alongside|while|during))"
 )
 """A plan said to be dropped: "the extra sprayer we talked about is not happening"."""
 _POLITE_IF = re.compile(
@@ -1397,7 +1400,25 @@ class _Reader:
 
     def result(self, backend: str) -> Interpretation:
         items = _once(self.out, self._recaps(), quoted_spans(self.original))
+        if says_unsure(self.text):  # "... no idea which delivery they mean": asked back
+            items = [self._unsure(d) for d in items]
         return settle(self.original, self.project, backend, items)
+
+    def _unsure(self, item: Draft | Clarification) -> Draft | Clarification:
+        """A task change the writer said they are not sure of, as the question it is."""
+        task = getattr(item.change, "task", None) if isinstance(item, Draft) else None
+        if not isinstance(item, Draft) or not isinstance(task, str):
+            return item
+        cands = self.linker.members(task)
+        s, e = item.span
+        said = describe(item.change, self.project)
+        return Clarification(
+            question=f"The message is not sure which task is meant: is it {said}?",
+            span=item.span,
+            text=self.original[s:e],
+            candidates=cands,
+            about="task",
+        )
 
     def _recaps(self) -> list[tuple[int, int]]:
         """Sentences that say again what was said ("as mentioned", "to confirm", "final:")."""

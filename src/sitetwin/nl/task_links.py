@@ -23,9 +23,9 @@ _AUXILIARIES = re.compile(
     r"|being|to|get|got|gets|need|needs|now|still|also|all|both)\s+)+"
 )
 _TAKES_TO = re.compile(
-    r"\s+(?:(?:will|would|should|could|may|might|now|still|also)\s+)*(?:take|takes|took|need"
-    rf"|needs|needed|require|requires)\s+(?:(?:only|about|around|roughly|approx)\s+)?{DURATION}"
-    r"\s+to\s+"
+    r"\s+(?:(?:will|would|should|could|may|might|now|still|also|is|are|going|gonna|to)\s+)*"
+    r"(?:take|takes|took|need|needs|needed|require|requires)\s+"
+    rf"(?:(?:only|about|around|roughly|approx)\s+)?{DURATION}\s+(?:each\s+)?to\s+"
 )
 """Between a thing and its verb: "the second set of windows takes 45 min to *install*"."""
 _OF = re.compile(r"\s*(?:of|for|from|in)?\s*(?:the\s+)?")
