@@ -253,6 +253,19 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The facade cleaning can't start before hour one and a half.",
         [SetEarliestStart(task="F5", hours=1.5)],
     ),
+    # --- a reported state that matches the plan; "before 08:00" is a time, not a task
+    (
+        "fitout",
+        "We checked the fleet: both pipe fitters, the ceiling lifter and the carts are all "
+        "online. The plan stands.",
+        [],
+    ),
+    (
+        "masonry",
+        "Hour 0 is 06:00. Bricks can't be delivered before 08:00 and the slab pour must be done "
+        "by 11:00.",
+        [SetEarliestStart(task="M1", hours=2), SetDeadline(task="M2", hours=5)],
+    ),
 ]
 
 

@@ -225,6 +225,9 @@ _EITHER = re.compile(
     r"\b(?:can't|cannot|can\s+not|mustn't|must\s+not|shouldn't|won't|may\s+not)\s+either\b"
     r"|\bneither\s+(?:can|may|should|must)\b|\bnor\s+(?:can|may|should|must)\b"
 )
+_STATE = re.compile(r"online|operational|working|running|in\s+service|available")
+_TRANSITION = re.compile(r"\b(?:back|again|returned|repaired|fixed|restored|re\w+ed)\b")
+_AT_TIME = re.compile(r"\s*(?:(?:hour|hr)\s*\d|\d{1,2}(?::\d\d|\s*(?:am|pm)\b))")
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
 _ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
@@ -1167,6 +1170,8 @@ class _Reader:
         after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
         if not before:  # "can't *paint* till the inspection is done": the verb is the task
             before = [m for m in tasks if cue.start <= m.start and m.end <= cue.end]
+        if _AT_TIME.match(self.text, cue.end):  # "can't be moved before 08:00": a time, no task
+            return
         if cue.weak:
             before = [m for m in before if cue.start - m.end <= 40]
             after = [m for m in after if m.start - cue.end <= 30]
@@ -1332,6 +1337,8 @@ class _Reader:
             return  # "the sprayer was down for 20 minutes but it's back up": no change
         if cue.kind is Kind.ROBOT_BACK:
             down = [r for r in self.project.robots_down if self.project.robot_by_id[r].type == rt]
+            if not down and self._state_only(cue):
+                return  # "the two cargo robots ... are all online": as planned
             for rid in down[: n or len(down)]:
                 self.emit(RobotUp(robot=rid), span, conf)
             if down or n is None:  # "all ... are back" and none is down: nothing changes
@@ -1353,6 +1360,14 @@ class _Reader:
         if delta < 0 and not partitive and self._down_instead(rt, n, span, conf):
             return
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
+
+    def _state_only(self, cue: Cue) -> bool:
+        """ "Online", "operational", "working" without "back" or "again": a state, which a
+        robot that is not down is in already (one "back online" is one more, as the paper
+        counts)."""
+        said = self.text[cue.start : cue.end]
+        near = self.text[max(0, cue.start - 25) : cue.end + 15]
+        return bool(_STATE.fullmatch(said)) and not _TRANSITION.search(near)
 
     def _undown(self, rt: str) -> bool:
         """Take back the last robot of type ``rt`` said to be down in this message (once: a
