@@ -301,6 +301,22 @@ EMAILS: list[tuple[str, list[Change]]] = [
 ]
 
 
+EMAILS += [
+    (
+        "The sprayer tipped on the ramp. Nozzle bent. Out until further notice.",
+        [RobotDown(robot="R6-1")],
+    ),
+    (
+        "Our glass truck for set 2 can't be on site until 40 minutes past the agreed slot.",
+        [ShiftStart(task="T3.2", hours=2 / 3)],
+    ),
+    (
+        "We need the wiring (the cable pulls, not the conduit) finished by hour 6.",
+        [SetDeadline(task="T12", hours=6)],
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), EMAILS)
 def test_email_phrasings(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
@@ -332,6 +348,7 @@ NOTHING: list[str] = [
     "the hoist is out so the carts have to go round by the ramp",
     "tyre change on both carts done, both at 100%",
     "Sprayer e-stop tripped at 9, reset it, running again in five minutes. No impact.",
+    "copy, the camera bot is clear of the lift now. Out.",
     "the inspection robot carried out its morning scan, all good",
     "sprayer was cleaned out overnight, ready as planned",
     "the camera bot can't get under the scaffold so it went round the other way",

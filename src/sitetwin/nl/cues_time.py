@@ -214,6 +214,15 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"(?:(?:back\s+|later\s+)?by|back|later)\s+§H(?P<v>§D)"
         ),
     ),
+    # "can't be on site until 45 minutes past the original time", "one hour after the slot"
+    Spec(
+        S,
+        pattern(
+            r"(?P<v>§D)\s+(?:past|after|later\s+than|behind)\s+(?:the\s+|our\s+|their\s+)?"
+            r"(?:original|planned|agreed|scheduled|booked|usual|arranged)(?:\s+(?:time|slot|start"
+            r"|eta|window|delivery\s+time))?\b"
+        ),
+    ),
     Spec(
         S,
         pattern(
@@ -320,7 +329,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         DL,
         pattern(
             r"\b(?:need|needs|want|wants|require|requires|expect|expects)\s+(?:[a-z0-9.'-]+\s+)"
-            r"{1,5}?(?:done|finished|completed|installed|ready|in|up|wrapped\s+up)\s+(?:by"
+            r"{1,5}?(?:\([^()]{0,60}\)\s+)?(?:done|finished|completed|installed|ready|in|up"
+            r"|wrapped\s+up)\s+(?:by"
             r"|before|no\s+later\s+than)\s+§H(?P<v>§TP)"
         ),
     ),

@@ -256,11 +256,21 @@ def _antecedent(named: list[Named], verbs: frozenset[str]) -> Named | None:
     return last if last.robot or last.robot_type else None
 
 
-def _pronoun(text: str, clause: Clause, antecedent: Named) -> list[Named]:
-    """The clause's first pronoun as a mention of ``antecedent`` (or none)."""
+_ZERO_SUBJECT = re.compile(
+    r"(?=(?:out|down|dead|offline|broken|back|fixed|repaired|gone|unusable)\s+(?!to\b|by\b)\w)"
+)
+"""A note's clause that starts with the robot's state, its subject left out ("Out for the
+day"; a bare "Out." signs off a radio call)."""
+
+
+def _pronoun(text: str, clause: Clause, antecedent: Named, zero: bool = False) -> list[Named]:
+    """The clause's first pronoun as a mention of ``antecedent`` (or none); ``zero``: a clause
+    that starts with a robot's state may leave the robot out, if nothing was said of it yet."""
     m = _PRONOUN.search(text, clause.start, clause.end)
     if m is None and isinstance(antecedent, RobotMention):  # "add a sprayer? yes, adding one"
         m = _ONE.search(text, clause.start, clause.end)
+    if m is None and zero and isinstance(antecedent, RobotMention):  # "Cracked. Out for the day."
+        m = _ZERO_SUBJECT.match(text, clause.start, clause.end)
     if m is None:
         return []
     conf = round(antecedent.confidence * CARRIED, 3)
@@ -472,6 +482,7 @@ class _Reader:
         last: tuple[Cue, float] | None = None
         said: set[tuple[str, ...]] = set()
         named: list[TaskMention | RobotMention] = []
+        robot_news = False  # a robot change read since a robot was last named
         for i, view in enumerate(views):
             if view.skipped:  # asks or supposes; still names what "it" may refer to next
                 history.extend(view.tasks)
@@ -479,9 +490,12 @@ class _Reader:
                 continue
             ante = _antecedent(named, self._verb_canons)
             if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
-                view = views[i] = self._view(view.clause, view.clause.sentence in asking, ante)
+                asks = view.clause.sentence in asking
+                view = views[i] = self._view(view.clause, asks, ante, not robot_news)
             before = len(self.out)
             self._read(views, i, history, last)
+            news = any(_robot_said(d) for d in self.out[before:])
+            robot_news = news if view.robots else robot_news or news
             self._on_time(view, before)
             if i and self._consequence(views, i):  # "..., so we have one more cargo robot"
                 self.out[before:] = [
@@ -837,7 +851,11 @@ class _Reader:
         return last
 
     def _view(
-        self, clause: Clause, request: bool = False, antecedent: Named | None = None
+        self,
+        clause: Clause,
+        request: bool = False,
+        antecedent: Named | None = None,
+        zero: bool = False,
     ) -> _ClauseView:
         """``request``: the sentence asks politely ("grateful if ..., and if ..."): its "if"
         supposes nothing. ``antecedent``: the task a pronoun of a clause naming nothing
@@ -850,7 +868,7 @@ class _Reader:
             for m in self.linker.tasks(t, clause.start, clause.end, masked)
         ]
         if antecedent is not None and not (tasks or robots):
-            carried = _pronoun(t, clause, antecedent)
+            carried = _pronoun(t, clause, antecedent, zero)
             tasks = [m for m in carried if isinstance(m, TaskMention)]
             robots = [m for m in carried if isinstance(m, RobotMention)]
         elif isinstance(antecedent, TaskMention):
