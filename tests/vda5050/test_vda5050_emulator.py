@@ -146,33 +146,6 @@ class _Capture:
         return [m for _, t, m in self.sent if t == "state"]
 
 
-def test_an_order_that_starts_a_drive_is_answered_before_the_next_message() -> None:
-    """One state, sent while the order is handled (not a loop turn later, after the rest of
-    a burst), says the order is taken and the drive begun; the drive adds no state of its
-    own; a release whose drive has no length is answered with the work it starts."""
-
-    async def scenario() -> None:
-        b = Bench()
-        link = _Capture()
-        b.vehicle._link = link  # type: ignore[assignment]
-        b.order("A#1", 0.5, 0)
-        assert [(s["orderUpdateId"], s["driving"]) for s in link.states()] == [(0, True)]
-        await _settle()
-        states = link.states()
-        drive, arrival = (True, "dock:R2-1"), (False, "wait:T6")
-        assert [(s["driving"], s["lastNodeId"]) for s in states] == [drive, arrival]
-        link.sent.clear()
-        b.order("A#1", 0.5, 1, start="wait:T6")  # staging and work place are one point
-        assert link.states() == []  # its changes come with the worker's next step
-        await _settle()
-        first = link.states()[0]
-        assert first["orderUpdateId"] == 1 and first["lastNodeId"] == "T6"
-        assert [a["actionStatus"] for a in first["actionStates"]] == ["RUNNING"]
-        await b.vehicle.stop()
-
-    asyncio.run(scenario())
-
-
 def test_a_fleet_reports_periodically_at_phases_of_its_own() -> None:
     async def scenario() -> None:
         links: list[_Capture] = []

@@ -19,8 +19,9 @@ read, and ``stop``/``drop`` must be called on the loop (``close``/``abort`` work
 mode). The TCP connect and TLS handshake run in a worker thread, so a broker that does not
 answer never stalls the loop.
 Its socket I/O is buffered (``buffered.BufferedClient``): one ``recv`` serves every packet the
-kernel holds, and what the loop turn queued (a burst of orders; a PUBACK and the state that
-follows it) goes out in one ``send`` at the end of the turn.
+kernel holds, and what the loop turn queued (the PUBACKs of a read and the state that answers
+them) goes out in one ``send``. The adapter keeps ``driver="thread"``: measured against the
+loop on 2 busy cores, the thread doing the socket work beside the loop's Python wins.
 """
 
 from __future__ import annotations
@@ -238,9 +239,9 @@ class Link:
     def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
         """Send at QoS 1; while disconnected paho queues it (owners resend on reconnect too).
 
-        ``driver="loop"``: it goes into the socket now, so that a burst of orders flows to
-        the vehicles while the rest is still being built; sent from a message handler, it goes
-        with the PUBACKs of that read, once the read is done."""
+        ``driver="loop"``: it goes into the socket now (with the PUBACKs waiting for the end
+        of the turn: a vehicle's answer to an order and the order's PUBACK leave together);
+        sent from a message handler, at the end of the turn with the read's PUBACKs."""
         now = self.driver == "loop" and not self._reading
         if now:
             self._flush_due = True  # no flush at the end of the turn as well: we do it here
@@ -408,10 +409,13 @@ class Link:
     def _want_write(self, _client: mqtt.Client, _userdata: object, sock: object) -> None:
         """paho has a packet to send: send it, with whatever else this loop turn queues, at
         the end of the turn (``_flush``)."""
-        if not isinstance(sock, socket.socket) or sock is not self._sock or self._flush_due:
+        if not isinstance(sock, socket.socket) or sock is not self._sock or self._reading:
+            return  # (``_readable`` sees to it when the read is done)
+        self._flush_soon()
+
+    def _flush_soon(self) -> None:
+        if self._flush_due:
             return
-        if self._reading:
-            return  # ``_readable`` sends it when the read is done
         try:
             self._loop.call_soon(self._flush)
         except RuntimeError:  # the loop is closed: we are shutting down, send it now
@@ -476,7 +480,7 @@ class Link:
         finally:
             self._reading = False
         if self._sock is not None and (client.pending or client.want_write()):
-            self._flush()  # the PUBACKs, and what the handlers sent, in one go
+            self._flush_soon()  # the PUBACKs, with what the handlers sent and will send
 
     # -- paho's thread -------------------------------------------------------------------------
 

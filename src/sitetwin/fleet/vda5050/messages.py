@@ -53,8 +53,12 @@ class Headers:
         }
 
 
+_ENCODER = json.JSONEncoder(separators=(",", ":"), check_circular=False)
+"""Compact; our messages are trees, so no check for cycles (a quarter of the time)."""
+
+
 def encode(message: dict[str, Any]) -> bytes:
-    return json.dumps(message, separators=(",", ":")).encode()
+    return _ENCODER.encode(message).encode()
 
 
 def instant_action(

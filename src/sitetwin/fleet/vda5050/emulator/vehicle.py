@@ -112,8 +112,6 @@ class EmulatedVehicle:
         self.messages_in = 0
         self.rejected_in = 0
         self._state_due = False
-        self._answer_now = False
-        """The message being handled made this instant's changes: its state goes at once."""
 
     # -- lifecycle -----------------------------------------------------------------------------
 
@@ -284,10 +282,8 @@ class EmulatedVehicle:
         return body
 
     def publish_state(self) -> None:
-        """Send the state at the end of this turn of the loop: changes made in one instant go
-        out as one state, with all of them. An order that starts a drive is answered sooner,
-        at the end of handling it (``_drive_off``): each order of a burst before the next is
-        read, not all of them after the burst."""
+        """Send the state at the end of this turn of the loop: changes made in one instant
+        (an order accepted and the drive begun) go out as one state, with all of them."""
         if self._state_due:
             return
         try:
@@ -299,8 +295,6 @@ class EmulatedVehicle:
         loop.call_soon(self._publish_state_now)
 
     def _publish_state_now(self) -> None:
-        if not self._state_due:
-            return  # sent already, at the end of the message that changed it
         self._state_due = False
         self._send(Topic.STATE, self.state_body())
 
@@ -322,9 +316,6 @@ class EmulatedVehicle:
             self._handle(topic, payload)
         except Exception:  # never let one message stop the vehicle
             log.exception("%s: error handling %s", self.config.robot, topic)
-        if self._answer_now:
-            self._answer_now = False
-            self._publish_state_now()
 
     def _error(self, kind: str, description: str, refs: dict[str, str]) -> None:
         self.rejected_in += 1
@@ -468,26 +459,7 @@ class EmulatedVehicle:
         self._node_done = -1
         self._ensure_worker()
         self._kick.set()
-        self._drive_off()
         self.publish_state()
-
-    def _drive_off(self) -> None:
-        """Begin driving now if the worker's next step will (nothing to do where the vehicle
-        stands, the next edge released and leading somewhere else): the state that confirms
-        the order says so, and can go at once (``_answer_now``). A drive of no length ends
-        in the worker's next step, whose changes (arrived, work RUNNING) go in that state."""
-        if self._arrived_actions or self._fatal():
-            return
-        edge = next((e for e in self.edges if e["sequenceId"] == self.last_seq + 1), None)
-        if edge is None or not edge["released"]:
-            return
-        end = next((n for n in self.nodes if n["sequenceId"] == edge["sequenceId"] + 1), None)
-        pos = end.get("nodePosition") if end is not None else None
-        if pos is None or math.hypot(pos["x"] - self.x, pos["y"] - self.y) == 0.0:
-            return
-        self._set_active(True)
-        self.driving = True
-        self._answer_now = True
 
     def _update(
         self, order: dict[str, Any], nodes: list[dict[str, Any]], edges: list[dict[str, Any]]
@@ -509,8 +481,6 @@ class EmulatedVehicle:
         self._add_actions(nodes[1:])
         self._ensure_worker()
         self._kick.set()
-        if self._node_done >= self.last_seq:  # the work where it stands is done (or none)
-            self._drive_off()
         self.publish_state()
 
     def _abort(self, why: str) -> None:
@@ -584,7 +554,8 @@ class EmulatedVehicle:
             began = loop.time()
             self._changed.clear()
             try:
-                await asyncio.wait_for(self._changed.wait(), real)
+                async with asyncio.timeout(real):  # no task per wait, as ``wait_for`` makes
+                    await self._changed.wait()
             except TimeoutError:
                 return
             remaining -= (loop.time() - began) * self.clock.speed / factor
@@ -615,9 +586,8 @@ class EmulatedVehicle:
         pos = end.get("nodePosition")
         distance = math.hypot(pos["x"] - self.x, pos["y"] - self.y) if pos else 0.0
         self._set_active(True)
-        if not self.driving:  # else ``_drive_off`` began it and the state said so
-            self.driving = True
-            self.publish_state()
+        self.driving = True
+        self.publish_state()
         await self._elapse(distance / self.config.drive_mps, None)
         if pos:
             self.x, self.y = float(pos["x"]), float(pos["y"])
