@@ -266,6 +266,14 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "by 11:00.",
         [SetEarliestStart(task="M1", hours=2), SetDeadline(task="M2", hours=5)],
     ),
+    # --- a name of work "delivered" late is its delivery; a verb left out ("Y is, by 1.5h")
+    ("fitout", "The floor tiles will be delivered 45 minutes late.", [shift("P4", 0.75)]),
+    ("case", "The HVAC duct will be shipped an hour late.", [shift("T5", 1)]),
+    (
+        "facade",
+        "The joint sealing is NOT delayed; the battens are, by 1.5h.",
+        [shift("F2", 1.5)],
+    ),
 ]
 
 

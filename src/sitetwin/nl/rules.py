@@ -228,6 +228,15 @@ _EITHER = re.compile(
 _STATE = re.compile(r"online|operational|working|running|in\s+service|available")
 _TRANSITION = re.compile(r"\b(?:back|again|returned|repaired|fixed|restored|re\w+ed)\b")
 _AT_TIME = re.compile(r"\s*(?:(?:hour|hr)\s*\d|\d{1,2}(?::\d\d|\s*(?:am|pm)\b))")
+_BROUGHT = re.compile(
+    r"\s+(?:(?:will|is|are|was|were|be|being|been|has|have|get|gets|got|now|still|only)\s+)*"
+    r"(?:delivered|shipped|brought|dispatched|trucked|hauled|lifted\s+up|craned)\b"
+)
+_ELIDED = (
+    r"[\w\s'-]{1,40}?\b(?:is|are|was|were|will\s+be|has\s+been)\s*,\s*by\s+"
+    rf"(?P<v>{DURATION})\s*$"
+)
+_DELAY_WORD = re.compile(r"\b(?:delayed|late|behind|pushed\s+back|held\s+up|slipping|slipped)\b")
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
 _ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
@@ -582,6 +591,8 @@ class _Reader:
         last: tuple[Cue, float] | None,
     ) -> None:
         """One clause: its cues, an ellipsis, the fallback reading, corrections."""
+        if not views[i].cues and i and (said := self._elided(views, i)):
+            views[i] = replace(views[i], cues=[said])
         view = views[i]
         c = view.clause
         before = len(self.out)
@@ -728,6 +739,19 @@ class _Reader:
         if not any(isinstance(d, Draft) for d in self.out[mark:]):
             del self.out[mark:]
             self.out.extend(saved)
+
+    def _elided(self, views: list[_ClauseView], i: int) -> Cue | None:
+        """ "Painting is NOT delayed; wiring is, by 1.5h": the verb of the clause before,
+        left out, with the amount this one gives."""
+        c = views[i].clause
+        m = compiled(_ELIDED).match(self.text, c.start, c.end)
+        prev = views[i - 1].clause
+        if m is None or prev.sentence != c.sentence or not _DELAY_WORD.search(prev.text):
+            return None
+        d = parse_duration(m.group("v"))
+        if d is None:
+            return None
+        return Cue(Kind.SHIFT, m.start("v"), m.end(), d.hours)
 
     def _pair_again(self, views: list[_ClauseView], i: int) -> Cue | None:
         """ "X and Y can't run together, and X and Z can't either": the conflict before,
@@ -1071,7 +1095,7 @@ class _Reader:
             canon(t.text) for t in tokenize(self.text, m.start, min(len(self.text), m.end + 12))
         }
         if not (m.ambiguous or m.default):
-            return m
+            return self._delivered(m, clause_start)
         if m.words & self._verb_canons or said & _WORK:  # "the conduit *guys* are late"
             return _undecided(m) if m.default else m
         if m.default and self._names_work(m):
@@ -1094,6 +1118,23 @@ class _Reader:
             at = [work.index(t) for t in m.targets]
             targets = tuple(copies[i] for i in at if i < len(copies)) or targets
         return TaskMention(m.start, m.end, m.candidates, targets, 0.75, m.modifier, m.words)
+
+    def _delivered(self, m: TaskMention, clause_start: int) -> TaskMention:
+        """ "The HVAC duct will be *delivered* 45 minutes late": a name of work followed by
+        a verb of bringing is the thing, and its delivery is what is late (the one transport
+        task whose nouns the name holds)."""
+        if not _BROUGHT.match(self.text, m.end) or m.words & self._verb_canons:
+            return m
+        nouns = set(m.words) - GENERIC
+        moves = [
+            c
+            for c in self.linker.originals()
+            if c in self.linker.transport and self.linker.nouns(c) and self.linker.nouns(c) <= nouns
+        ]
+        if len(moves) != 1:
+            return m
+        target = self.linker.set_copy(self.text, clause_start, moves[0], m.end) or moves[0]
+        return TaskMention(m.start, m.end, (moves[0],), (target,), 0.75, m.modifier, m.words)
 
     def _subject_change(self, cue: Cue, tid: str, span: tuple[int, int], conf: float) -> None:
         task = self.project.tasks[tid]
