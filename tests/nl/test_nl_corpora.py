@@ -47,10 +47,8 @@ MISSES = frozenset(
         "c-0066",
         "c-0085",
         # messages_de: tuned on in round 5
-        "d-0020",
         "d-0032",
         "d-0137",
-        "e-0020",
         "e-0023",
         "e-0026",
         "e-0040",

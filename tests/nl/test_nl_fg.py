@@ -24,6 +24,7 @@ from nl_catalogues import case_study
 from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
+    AddDependency,
     Change,
     RemoveConflict,
     RobotCount,
@@ -270,6 +271,27 @@ SPOKEN: list[tuple[str, list[Change]]] = [
             SetDuration(task="T12", hours=3),
             SetDuration(task="T13", hours=1.5),
         ],
+    ),
+]
+
+
+SPOKEN += [
+    (
+        "the wiring needs the conduit install and the drilling done first",
+        [AddDependency(task="T6", successor="T12")],
+    ),
+    ("painting takes 1hr 15 tho", [SetDuration(task="T13", hours=1.25)]),
+    (
+        "for the night shift we add two robots sprayer",
+        [RobotCount(robot_type="R6", delta=2)],
+    ),
+    (
+        "We received one more sprayer today. Please add it to the fleet.",
+        [RobotCount(robot_type="R6", delta=1)],
+    ),
+    (
+        "both cargo bots died overnight, R1-1 and R1-2. They're both down.",
+        [RobotCount(robot_type="R1", delta=-2)],
     ),
 ]
 

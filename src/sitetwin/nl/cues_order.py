@@ -8,6 +8,14 @@ __all__ = ["ORDER_SPECS"]
 
 ORDER_SPECS: tuple[Spec, ...] = (
     # --- dependencies. "X waits for Y": Y is the predecessor (pred_first=False)
+    # "the duct install needs the framing and the drilling done first"
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:needs?|requires?|wants?)\b(?=(?:\s+[a-z0-9'-]+){1,8}?\s+(?:done|finished"
+            r"|completed|in|installed|out\s+of\s+the\s+way)\s+first\b)"
+        ),
+    ),
     Spec(
         DEP,
         pattern(

@@ -47,7 +47,8 @@ NOT_TYPOS = _set(
     "sold cold hold held wall walk talk tall tell sell mind wind kind bind find "
     "fine line mine nine dine wine ware were where there here hire fire wire electrician "
     "electricians plumber plumbers carpenter carpenters operator operators duration "
-    "durations during started starting arrival delayed bearing bearings mate mates"
+    "durations during started starting arrival delayed bearing bearings mate mates "
+    "charging charger chargers charged charge"
 )
 PREPOSITIONS = _set(
     "for of to with from by about on at in into than because due owing like during near"

@@ -93,6 +93,8 @@ _M = r"(?:minutes?|mins?|min)"
 _X = r"(?:(?:more|extra|additional|further)[\s-]+)"
 _N = rf"(?:{NUMBER}|a\s+couple\s+of|a\s+single|an?)"
 
+_MINUTES_END = r"\s*(?:$|[,.;!)]|and\b|because\b|bc\b|tho\b|though\b|now\b|today\b|instead\b)"
+"""Where bare minutes after hours end ("2 hours 45.", "1hr 15 tho")."""
 _DURATION_NAMED = (
     rf"(?P<pre>(?:an?\s+)?(?:extra|additional|further)\s+|another\s+)?"
     r"(?:"
@@ -101,7 +103,7 @@ _DURATION_NAMED = (
     rf"|(?P<a2>{_N})[\s-]+{_X}?{_H}[\s-]+and[\s-]+(?:an?[\s-]+)?(?P<f2>half|quarter)"
     rf"|(?P<a3>{_N})\s*-?\s*{_X}?{_H}\s*,?\s*(?:and\s+)?(?P<m3>{NUMBER})\s*-?\s*{_M}"
     r"|(?P<a4>\d+)h(?P<m4>\d\d)"
-    rf"|(?P<a9>{_N})\s*-?\s*{_H}\s+(?:and\s+)?(?P<m9>[1-5]\d)(?=\s*(?:$|[,.;!)]|and\b|because\b|bc\b))"
+    rf"|(?P<a9>{_N})\s*-?\s*{_H}\s+(?:and\s+)?(?P<m9>[1-5]\d)(?={_MINUTES_END})"
     r"|(?P<full>(?:a\s+)?full\s+hour)"
     r"|(?P<half>half\s+an?\s+hour|an?\s+half[\s-]+hour|half[\s-]+(?:an[\s-]+)?(?:hour|hr)|half\s+of\s+an\s+hour)"
     r"|(?P<tq>three[\s-]quarters?\s+of\s+an\s+hour)"
@@ -123,9 +125,7 @@ _AND_FRACTION = rf"[\s-]+and[\s-]+(?:(?:a|one)[\s-]+)?(?:half|quarter)[\s-]+{_X}
 _AND_THREE_QUARTERS = rf"\s+and\s+three[\s-]quarters?\s+{_X}?{_H}"
 _HOURS_AND_FRACTION = rf"[\s-]+{_X}?{_H}[\s-]+and[\s-]+(?:an?[\s-]+)?(?:half|quarter)"
 _HOURS_MINUTES = rf"\s*-?\s*{_X}?{_H}\s*,?\s*(?:and\s+)?{NUMBER}\s*-?\s*{_M}"
-_HOURS_BARE_MINUTES = (
-    r"\s*-?\s*" + _H + r"\s+(?:and\s+)?[1-5]\d(?=\s*(?:$|[,.;!)]|and\b|because\b|bc\b))"
-)
+_HOURS_BARE_MINUTES = r"\s*-?\s*" + _H + rf"\s+(?:and\s+)?[1-5]\d(?={_MINUTES_END})"
 """"2 hours 45", "1 hour and 15": the minutes go without saying."""
 _HOURS = rf"\s*-?\s*{_X}?{_H}"
 _MINUTES = rf"\s*-?\s*{_X}?{_M}"

@@ -39,6 +39,8 @@ _PUNCT = re.compile(r"[,;:]|\s-+\s")
 
 
 _APPOSITION = re.compile(r"\s*[:(]\s*")
+_BARE_NOUN = re.compile(r"\s+(?:of\s+(?:the\s+)?(?:type\s+)?)?")
+"""Between "two robots" and the type they are: "two robots precise manipulator"."""
 
 
 def _appositions(text: str, found: list[RobotMention]) -> list[RobotMention]:
@@ -63,7 +65,7 @@ def _appositions(text: str, found: list[RobotMention]) -> list[RobotMention]:
             and prev.robot_type is None
             and m.robot_type is not None
             and m.count is None
-            and _APPOSITION.match(text, prev.end)
+            and (_APPOSITION.match(text, prev.end) or _BARE_NOUN.fullmatch(text, prev.end, m.start))
             and _gap_ok(text, prev.end, m.start)
         ):
             out[-1] = replace(m, start=prev.start, count=prev.count, addition=prev.addition)

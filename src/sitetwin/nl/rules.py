@@ -112,7 +112,10 @@ _PAST_VERB = re.compile(
     r"\b(?:took|lasted|was|were|needed|required|had|ran|used\s+to|takes|needs|lasts)\b"
 )
 """A past or habitual report ("last week the wiring took 3 hours") changes nothing now."""
-_COORDINATION = re.compile(r"^(?:\s*(?:,|and|or|as\s+well\s+as|&|plus)\s*)+(?:the\s+|both\s+)?$")
+_COORDINATION = re.compile(
+    r"^(?:\s*(?:,|and|or|as\s+well\s+as|&|plus|together\s+with|along\s+with)\s*)+"
+    r"(?:the\s+|both\s+)?$"
+)
 
 _SUBJECT_KINDS = frozenset(
     {
@@ -237,6 +240,7 @@ _ELIDED = (
     rf"(?P<v>{DURATION})\s*$"
 )
 _DELAY_WORD = re.compile(r"\b(?:delayed|late|behind|pushed\s+back|held\s+up|slipping|slipped)\b")
+_ACTIVE = re.compile(r"(?:has|have|had)\s+delivered\b")
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
 _ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
@@ -498,11 +502,15 @@ class _Reader:
                 named.extend(_named(view))
                 continue
             ante = _antecedent(named, self._verb_canons)
+            carried = False
             if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
                 asks = view.clause.sentence in asking
+                carried = isinstance(ante, RobotMention) and not (view.tasks or view.robots)
                 view = views[i] = self._view(view.clause, asks, ante, not robot_news)
             before = len(self.out)
             self._read(views, i, history, last)
+            if carried:  # "both cargo robots died ... They're both down": said again of them
+                self.out[before:] = self._not_again(self.out[:before], self.out[before:])
             news = any(_robot_said(d) for d in self.out[before:])
             robot_news = news if view.robots else robot_news or news
             self._on_time(view, before)
@@ -565,6 +573,31 @@ class _Reader:
                 and (
                     d.change.task in tasks or any(s < d.span[1] and d.span[0] < e for s, e in spans)
                 )
+            )
+        ]
+
+    def _not_again(
+        self, earlier: list[Draft | Clarification], new: list[Draft | Clarification]
+    ) -> list[Draft | Clarification]:
+        """Robot changes a pronoun carries that repeat one already read of the same robots
+        ("received one more robot of transport. Please add it.")."""
+
+        def sign(d: Draft) -> int:
+            c = d.change
+            if isinstance(c, RobotCount):
+                return 1 if c.delta > 0 else -1
+            return -1 if isinstance(c, RobotDown) else 1
+
+        said = {
+            (self._about(d.change), sign(d))
+            for d in earlier
+            if isinstance(d, Draft) and _robot_said(d)
+        }
+        return [
+            d
+            for d in new
+            if not (
+                isinstance(d, Draft) and _robot_said(d) and (self._about(d.change), sign(d)) in said
             )
         ]
 
@@ -1324,6 +1357,8 @@ class _Reader:
         inside = [r for r in view.robots if r.start < cue.end and cue.start < r.end]
         if cue.kind is Kind.ROBOT_TOTAL:  # "down to *one cargo robot*"
             before = []
+        if after and _ACTIVE.match(self.text, cue.start, cue.end):
+            before = []  # "the rental company has delivered *two robots*": the object
         if not (before or after or inside):
             return
         mention = before[-1] if before else (after[0] if after else inside[0])
