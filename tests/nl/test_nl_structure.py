@@ -274,6 +274,13 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "The joint sealing is NOT delayed; the battens are, by 1.5h.",
         [shift("F2", 1.5)],
     ),
+    # --- "the company has delivered X, together with Y": both are the object
+    (
+        "fitout",
+        "After a look at the robot logs, the rental firm has delivered two tiling robots, "
+        "together with one more cart.",
+        [count("TR", 2), count("CT", 1)],
+    ),
 ]
 
 
