@@ -115,8 +115,9 @@ def markdown(result: MqttBenchResult, command: str, machine: Mapping[str, Any]) 
         f"robot-emulator`, {c.emulators} process(es), {c.speed:g}x site speed, a state every "
         f"{c.state_every_s:g} s besides those on every change) and sitetwin's `VdaAdapter` in the "
         f"bench's process, on {'a mosquitto the bench started at ' * result.broker_started}"
-        f"{result.broker} (interface `{result.interface}`, QoS 1, every message schema-checked "
-        "on both sides). Each round dispatches one task to every vehicle "
+        f"{result.broker} (interface `{result.interface}`, QoS 1, every message received "
+        "schema-checked, on both sides; the adapter's orders are built from typed parts whose "
+        "shapes the tests check). Each round dispatches one task to every vehicle "
         + (f"spread evenly over {c.spread_s:g} s" if c.spread_s else "at once (a burst)")
         + ": update 0 "
         "sends it to a staging node at the work place, update 1 releases the work when it "

@@ -17,11 +17,11 @@ a hundred vehicles, each its own connection, on one loop instead of a hundred pa
 that take the GIL from each other for every packet. Callbacks then run straight from the
 read, and ``stop``/``drop`` must be called on the loop (``close``/``abort`` work in either
 mode). The TCP connect and TLS handshake run in a worker thread, so a broker that does not
-answer never stalls the loop.
-Its socket I/O is buffered (``buffered.BufferedClient``): one ``recv`` serves every packet the
-kernel holds, and what the loop turn queued (the PUBACKs of a read and the state that answers
-them) goes out in one ``send``. The adapter keeps ``driver="thread"``: measured against the
-loop on 2 busy cores, the thread doing the socket work beside the loop's Python wins.
+answer never stalls the loop. Its socket I/O is buffered (``buffered.BufferedClient``): one
+``recv`` serves every packet the kernel holds, and what the loop turn queued (the PUBACKs of a
+read and the state that answers them) goes out in one ``send``. The adapter keeps
+``driver="thread"``: measured against the loop on 2 busy cores, the thread doing the socket
+work beside the loop's Python wins.
 """
 
 from __future__ import annotations
