@@ -296,6 +296,24 @@ SPOKEN += [
 ]
 
 
+SPOKEN += [
+    (
+        "painting 75 min, plus it can't run during the drilling",
+        [SetDuration(task="T13", hours=1.25), AddConflict(tasks=("T6", "T13"))],
+    ),
+    ("wiring and painting cant happen same time", [AddConflict(tasks=("T12", "T13"))]),
+    (
+        "the spare sprayer we got last week, we have to give it back, so minus one sprayer",
+        [RobotCount(robot_type="R6", delta=-1)],
+    ),
+    ("wiring must be finished by, um, hour six", [SetDeadline(task="T12", hours=6)]),
+    (
+        "we're getting three more of the cargo robots, the R1s, and uh, one sprayer, an R6",
+        [RobotCount(robot_type="R1", delta=3), RobotCount(robot_type="R6", delta=1)],
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), SPOKEN)
 def test_spoken_corrections_and_lists(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
@@ -371,6 +389,7 @@ NOTHING: list[str] = [
     "tyre change on both carts done, both at 100%",
     "Sprayer e-stop tripped at 9, reset it, running again in five minutes. No impact.",
     "copy, the camera bot is clear of the lift now. Out.",
+    "the spare sprayer we got last week is fine, and the cargo robot is fine too",
     "the inspection robot carried out its morning scan, all good",
     "sprayer was cleaned out overnight, ready as planned",
     "the camera bot can't get under the scaffold so it went round the other way",

@@ -118,7 +118,7 @@ MODAL = (
 )
 TOGETHER = (
     r"(?:at\s+the\s+same\s+time|simultaneously|concurrently|in\s+parallel|together|at\s+once"
-    r"|side\s+by\s+side|alongside)"
+    r"|side\s+by\s+side|alongside|same\s+time(?!\s+as\b))"
 )
 RUN = (
     r"(?:run|running|happen|happening|done|do|performed|perform|carried\s+out|take\s+place|work"

@@ -21,7 +21,8 @@ __all__ = ["RobotLinks"]
 
 _COUNT_BEFORE = re.compile(
     r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
-    rf"(?:(?P<count>{COUNT})\s+)?(?:of\s+)?(?:(?:the|our|my|these|those|its|their)\s+)?"
+    rf"(?:(?P<count>{COUNT})\s+(?:(?P<more2>more|extra|additional)\s+)?)?(?:of\s+)?"
+    r"(?:(?:the|our|my|these|those|its|their)\s+)?"
     r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
     r"|fifth|\d+(?:nd|rd|th))\s+)?"
     r"(?:[a-z]+-)?$"  # "two *paint-*spraying robots": a modifier the name lacks
@@ -49,6 +50,17 @@ def _appositions(text: str, found: list[RobotMention]) -> list[RobotMention]:
     named right before its robots' ids ("both arms, R2-1 and R2-2") is those robots."""
     out: list[RobotMention] = []
     for k, m in enumerate(found):
+        prior = out[-1] if out else None
+        if (
+            prior is not None
+            and m.robot is None
+            and prior.robot is None
+            and m.robot_type is not None
+            and m.robot_type == prior.robot_type
+            and re.fullmatch(r"\s*[,(]\s*(?:(?:the|an?)\s+)?", text[prior.end : m.start])
+            and re.fullmatch(r"(?:(?:the|an?)\s+)?\S+", text[m.start : m.end])
+        ):
+            continue  # "two more of the precise manipulators, the R5s": the type's id again
         nxt = found[k + 1] if k + 1 < len(found) else None
         if (
             m.robot is None
@@ -132,7 +144,8 @@ class RobotLinks(LinkIndex):
         if not m:
             return None, False, s
         count = parse_count(m.group("count")) if m.group("count") else None
-        addition = bool(m.group("add") or m.group("more")) or bool(count and count.another)
+        addition = bool(m.group("add") or m.group("more") or m.group("more2"))
+        addition = addition or bool(count and count.another)
         if count is None and m.group("more"):
             count = Count(1, another=True)
         said = m.group("more") or m.group("count") or m.group("add")

@@ -42,6 +42,7 @@ from sitetwin.nl.numbers import (
     NUMBER,
     TIME_OR_DURATION,
     compiled,
+    parse_count,
     parse_duration,
     parse_number,
     parse_timepoint,
@@ -241,6 +242,7 @@ _ELIDED = (
 )
 _DELAY_WORD = re.compile(r"\b(?:delayed|late|behind|pushed\s+back|held\s+up|slipping|slipped)\b")
 _ACTIVE = re.compile(r"(?:has|have|had)\s+delivered\b")
+_PART_OF_THEM = re.compile(r"\b(?P<n>one|two|three|both|all|\d)\s+of\s+them\b")
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
 _ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
@@ -279,6 +281,21 @@ day"; a bare "Out." signs off a radio call)."""
 def _pronoun(text: str, clause: Clause, antecedent: Named, zero: bool = False) -> list[Named]:
     """The clause's first pronoun as a mention of ``antecedent`` (or none); ``zero``: a clause
     that starts with a robot's state may leave the robot out, if nothing was said of it yet."""
+    part = _PART_OF_THEM.search(text, clause.start, clause.end)
+    if part is not None and isinstance(antecedent, RobotMention):  # "just one of them is down"
+        conf = round(antecedent.confidence * CARRIED, 3)
+        count = parse_count(part.group("n"))
+        one = count is not None and count.n == 1
+        return [
+            replace(
+                antecedent,
+                start=part.start(),
+                end=part.end(),
+                confidence=conf,
+                count=count,
+                plural=not one,
+            )
+        ]
     m = _PRONOUN.search(text, clause.start, clause.end)
     if m is None and isinstance(antecedent, RobotMention):  # "add a sprayer? yes, adding one"
         m = _ONE.search(text, clause.start, clause.end)
@@ -331,6 +348,12 @@ _SENT = re.compile(
     r"|return|returned|returning)\b(?![^;.]*\b(?:from|fixed|repaired)\b)[^;.]*$"
 )
 """A robot sent or given back: "send one of the R2s back", "give the extra cart back"."""
+_RELATIVE = re.compile(r"\s+(?:that\s+|which\s+)?(?:we|they|you|i)\s+(?:just\s+|only\s+)?")
+"""Between a robot and a verb that only says which one it is ("the cart *we* got")."""
+_OWN_VERB = re.compile(
+    r"\b(?:is|are|was|were|has|have|had|will|would|can|could|must|should|got|gets|went|fine|ok"
+    r"|okay|working|running|stays|remains)\b|'s\b|'re\b"
+)
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
@@ -432,6 +455,8 @@ class _Reader:
     _undone: set[str] = field(default_factory=set)
     """Robot types said to be down and then back in this message."""
     _last: tuple[Cue, float] | None = None
+    _robot_cue: tuple[Cue, float] | None = None
+    """The last robot cue read, for a robot listed after it ("..., and one R4")."""
     """The last subject cue the clause just read had, for an ellipsis after it."""
 
     def __post_init__(self) -> None:
@@ -634,6 +659,12 @@ class _Reader:
             self._again(last[0], view, last[1] * CARRIED)
         elif not view.cues and i and (pair := self._pair_again(views, i)):
             self._pairs(pair, view, None, c.start, c.end, BASE_CONFIDENCE * CARRIED)
+        elif not view.cues and view.robots and not view.tasks and self._listed(views, i):
+            cue, conf = self._robot_cue or (None, 0.0)
+            if cue is not None:  # "getting two R5s, and one heavy manipulator": same verb
+                strong = replace(cue, strong=True)  # the list's verb was said of a robot
+                self._robot(strong, view, c.start, c.end, conf * CARRIED, set())
+        self._robot_cue = None if view.cues or not view.robots else self._robot_cue
         self._last = self._clause(views, i, history)
         self._fallback(views, i, history, before)
         if _CORRECTION.search(c.text):
@@ -796,6 +827,14 @@ class _Reader:
             return None
         return replace(prev[-1], start=c.start + m.start(), end=c.start + m.end())
 
+    def _listed(self, views: list[_ClauseView], i: int) -> bool:
+        """The clause goes on the list of the one before in its sentence (", and ...")."""
+        if not i or views[i - 1].clause.sentence != views[i].clause.sentence:
+            return False
+        gap = self.text[views[i - 1].clause.end : views[i].clause.start]
+        verb = _OWN_VERB.search(views[i].clause.text)  # "..., and the cargo robot is fine"
+        return verb is None and re.fullmatch(r"\s*,?\s*(?:and|plus|&)\s*", gap) is not None
+
     def _ellipsis(self, views: list[_ClauseView], i: int) -> bool:
         """ "..., and so is the wiring", "same for the painting", "the wiring too"."""
         c = views[i].clause
@@ -902,9 +941,10 @@ class _Reader:
                 self._dependency(cue, view, history, lo, hi, conf, again)
             elif cue.kind in (Kind.DEP_REMOVE_PAIR, Kind.CONFLICT_ADD, Kind.CONFLICT_REMOVE):
                 prev = views[i - 1] if i and views[i - 1].clause.sentence == c.sentence else None
-                self._pairs(cue, view, prev, lo, hi, conf)
+                self._pairs(cue, view, prev, lo, hi, conf, history)
             else:
                 self._robot(cue, view, lo, hi, conf, seen)
+                self._robot_cue = (cue, conf)
         return last
 
     def _view(
@@ -943,6 +983,14 @@ class _Reader:
             c
             for c in cues
             if not (c.kind is Kind.ROBOT_BACK and _CALL_BACK.search(t, max(0, c.start - 20), c.end))
+        ]
+        cues = [  # "the extra cargo robot we got this morning, ...": says which, adds none
+            c
+            for c in cues
+            if not (
+                c.kind is Kind.ROBOT_ADDED
+                and any(_RELATIVE.fullmatch(t, r.end, c.start) for r in robots if r.end <= c.start)
+            )
         ]
         cues = [  # "we had to send one of the two R2s back": it goes, it does not come
             replace(c, kind=Kind.ROBOT_DOWN)
@@ -1305,8 +1353,14 @@ class _Reader:
         lo: int,
         hi: int,
         conf: float,
+        history: Sequence[TaskMention] = (),
     ) -> None:
         mentions = [m for m in view.tasks if m.start >= lo and m.end <= hi]
+        it = _PRONOUN.search(self.text, view.clause.start, cue.start)
+        settled = [m for m in history if m.targets and m.end <= view.clause.start]
+        if it and settled and sum(max(1, len(m.targets)) for m in mentions) == 1:
+            # "drilling 45 min, plus it can't run during the inspection": it is the drilling
+            mentions = [replace(settled[-1], start=it.start(), end=it.end()), *mentions]
         heads = [m for m in mentions if not m.modifier]  # "framing *for the ducts*" is one name
         if cue.guessed and sum(max(1, len(m.targets)) for m in heads) >= 2:
             mentions = heads

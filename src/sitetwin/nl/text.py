@@ -37,7 +37,7 @@ _DECIMAL_COMMA = re.compile(
 """A decimal comma ("1,5 hour", "2,5 hours"): a point to the number grammar."""
 
 
-_FILLER = re.compile(r"(?<![\w'-])(?:uh+|um+|erm+|ah+|hm+)(?![\w'-])[,.]?")
+_FILLER = re.compile(r",?\s*(?<![\w'-])(?:uh+|um+|erm+|ah+|hm+)(?![\w'-])[,.]?(?=\s)")
 """Spoken fillers ("the, uh, the two R2s"): blanked, so the words around them meet."""
 _STUTTER = re.compile(r"(?<![\w'-])([a-z]+,?\s+)(?=(?P<w>[a-z]+)\b)")
 """A word said twice ("the, the two R2s", "the the wiring"): the first is blanked."""
