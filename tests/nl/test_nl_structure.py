@@ -281,6 +281,13 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "together with one more cart.",
         [count("TR", 2), count("CT", 1)],
     ),
+    # --- "one of them": the robots named before, that many
+    (
+        "fitout",
+        "Both pipe fitters were checked. One of them is down, the other is fine.",
+        [count("PF", -1)],
+    ),
+    ("big", "The sprayers are old. Two of them are out of service today.", [count("R6", -2)]),
 ]
 
 
