@@ -29,7 +29,7 @@ from sitetwin.nl import interpret
 DATA = Path(__file__).parent / "data"
 CORPORA = ("messages_a.jsonl", "messages_b.jsonl", "messages_c.jsonl", "messages_de.jsonl")
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.96, "e": 0.91}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
