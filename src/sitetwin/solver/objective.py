@@ -175,8 +175,11 @@ def new_solver(
     # optimum) and proves the mid-hard ones no slower (9 that take 1-7 s: 1.2 vs 2.0 s CPU).
     # The one search follows the model's strategy (earliest start first, see
     # ``PooledModel.branch_on_starts``): with learned clauses that is a schedule-building
-    # search, which proves where CP-SAT's own heuristics wander (MSPSP, the 9 of 1a/2c
-    # missed at 10 s: 8 at the optimum and 6 proven, against 1 and 0).
+    # search, which proves where CP-SAT's own heuristics wander. With the list-schedule
+    # hints, against the default search without them (A/B side by side, 10 s): MSPSP
+    # 1a/2c, 46 hard instances, 37 vs 33 at the optimum and 18 vs 11 proven; J30, the 38
+    # hardest, level (34 vs 35, 24 vs 23). Against the default search with the same hints:
+    # Brandimarte at 30 s level. Luby restarts in this search proved less (3 vs 8 of 17).
     if options.workers == 2 and makespan_only:
         s.parameters.subsolvers.append("fixed")
         s.parameters.num_full_subsolvers = 1
