@@ -16,6 +16,7 @@ from sitetwin.domain.models import Project, RobotType, Task
 from sitetwin.plan.check import assert_valid
 from sitetwin.solver import SolveOptions, Status, Weights, solve
 from sitetwin.solver.instance import build_instance
+from sitetwin.solver.objective import new_solver
 from sitetwin.solver.priorities import best_of, priority_rules, reversed_instance
 from sitetwin.solver.unitlist import UnitPlacement, best_unit_schedule, unit_list_schedule
 from sitetwin.solver.warmstart import list_schedule
@@ -180,3 +181,17 @@ def test_reversed_instance_turns_precedences_around() -> None:
     forward = {(p, t) for t, d in inst.tasks.items() for p in d.after}
     assert {(t, p) for t, d in back.tasks.items() for p in d.after} == forward
     assert all(d.release == 0 and d.deadline is None for d in back.tasks.values())
+
+
+def test_makespan_only_solves_follow_the_earliest_start_strategy() -> None:
+    """The model carries the start-time strategy and the solver's one full search uses it."""
+    inst = build_instance(random_rcpsp(2, n=8, resources=2), MAKESPAN)
+    pm = pooled.PooledModel(inst)
+    pm.branch_on_starts()
+    (strategy,) = pm.model.proto.search_strategy
+    starts = {pm.vars[t].start.index for t in inst.tasks}
+    assert {e.vars[0] for e in strategy.exprs} == starts
+    s = new_solver(MAKESPAN, 1.0, tasks=8, makespan_only=True)
+    assert list(s.parameters.subsolvers) == ["fixed"] and s.parameters.num_full_subsolvers == 1
+    weighted = new_solver(MAKESPAN, 1.0, tasks=8)
+    assert "fixed" not in list(weighted.parameters.subsolvers)
