@@ -288,6 +288,10 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         [count("PF", -1)],
     ),
     ("big", "The sprayers are old. Two of them are out of service today.", [count("R6", -2)]),
+    # --- a robot "back tomorrow" is down until then; "on time" of another task keeps a delay
+    ("facade", "The drone is down. It should be back tomorrow.", [RobotDown(robot="DR-1")]),
+    ("fitout", "One cart is down; it will be back after lunch.", [count("CT", -1)]),
+    ("masonry", "The bricks were 1h late; the slab pour is on time.", [shift("M1", 1)]),
 ]
 
 

@@ -243,6 +243,10 @@ _ELIDED = (
 _DELAY_WORD = re.compile(r"\b(?:delayed|late|behind|pushed\s+back|held\s+up|slipping|slipped)\b")
 _ACTIVE = re.compile(r"(?:has|have|had)\s+delivered\b")
 _PART_OF_THEM = re.compile(r"\b(?P<n>one|two|three|both|all|\d)\s+of\s+them\b")
+_FUTURE = re.compile(
+    r"\b(?:will|should|shall|expected|tomorrow|later|next|soon|tonight|going\s+to|hopefully)\b"
+)
+"""A robot "back tomorrow" is down until then: it takes back no fault said today."""
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
 _ONE = re.compile(r"\bone\b(?=\s*(?:$|[.,;!)]|too\b|as\s+well\b|more\b))")
 _PRONOUN = re.compile(r"\b(?:it|it's|they|they're|theyre)\b(?!\s+(?:apart|together))")
@@ -1357,6 +1361,10 @@ class _Reader:
     ) -> None:
         mentions = [m for m in view.tasks if m.start >= lo and m.end <= hi]
         it = _PRONOUN.search(self.text, view.clause.start, cue.start)
+        if it and it.group().startswith("they") and prev is not None and len(prev.tasks) >= 2:
+            # "one crew for A and B, so they can't run together": they are A and B
+            mentions = [m for m in mentions if not (m.start < it.end() and it.start() < m.end)]
+            it = None
         settled = [m for m in history if m.targets and m.end <= view.clause.start]
         if it and settled and sum(max(1, len(m.targets)) for m in mentions) == 1:
             # "drilling 45 min, plus it can't run during the inspection": it is the drilling
@@ -1481,6 +1489,9 @@ class _Reader:
             n = int(cue.value)
         if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
+        near = self.text[max(0, cue.start - 30) : cue.end + 25]
+        if cue.kind is Kind.ROBOT_BACK and _FUTURE.search(near) and self._down_here(rt):
+            return  # "the sprayer is down. It should be back tomorrow": down until then
         if cue.kind is Kind.ROBOT_BACK and self._undown(rt):
             return  # "the sprayer was down for 20 minutes but it's back up": no change
         if cue.kind is Kind.ROBOT_BACK:
@@ -1516,6 +1527,24 @@ class _Reader:
         said = self.text[cue.start : cue.end]
         near = self.text[max(0, cue.start - 25) : cue.end + 15]
         return bool(_STATE.fullmatch(said)) and not _TRANSITION.search(near)
+
+    def _down_here(self, rt: str) -> bool:
+        """A robot of type ``rt`` was said to be down earlier in this message."""
+        return any(
+            isinstance(d, Draft)
+            and (
+                (
+                    isinstance(d.change, RobotCount)
+                    and d.change.delta < 0
+                    and d.change.robot_type == rt
+                )
+                or (
+                    isinstance(d.change, RobotDown)
+                    and self.project.robot_by_id[d.change.robot].type == rt
+                )
+            )
+            for d in self.out
+        )
 
     def _undown(self, rt: str) -> bool:
         """Take back the last robot of type ``rt`` said to be down in this message (once: a
