@@ -357,6 +357,23 @@ EMAILS += [
 ]
 
 
+EMAILS += [
+    (
+        "Could someone tell the planner the camera bot should only go round after painting?",
+        [AddDependency(task="T13", successor="T14")],
+    ),
+    (
+        "Let's not have drilling going on while the inspection bot is scanning.",
+        [AddConflict(tasks=("T6", "T14"))],
+    ),
+    (
+        "The frames for the second set arrive at hour 2, and fitting those frames takes 90 min.",
+        [SetEarliestStart(task="T2.2", hours=2), SetDuration(task="T8.2", hours=1.5)],
+    ),
+    ("the prayer robot has a clogged nozzle, it's down", [RobotDown(robot="R6-1")]),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), EMAILS)
 def test_email_phrasings(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
@@ -390,6 +407,7 @@ NOTHING: list[str] = [
     "Sprayer e-stop tripped at 9, reset it, running again in five minutes. No impact.",
     "copy, the camera bot is clear of the lift now. Out.",
     "the spare sprayer we got last week is fine, and the cargo robot is fine too",
+    "painting 40 min in, about halfway",
     "the inspection robot carried out its morning scan, all good",
     "sprayer was cleaned out overnight, ready as planned",
     "the camera bot can't get under the scaffold so it went round the other way",

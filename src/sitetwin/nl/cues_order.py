@@ -166,7 +166,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
     Spec(
         CON,
         pattern(
-            r"\b(?:don't|do\s+not|never|avoid)\s+(?:schedule|scheduling|plan|planning|run|running"
+            r"\b(?:don't|do\s+not|never|avoid|let's\s+not|let\s+us\s+not|we\s+shouldn't"
+            r"|we\s+should\s+not)\s+(?:schedule|scheduling|plan|planning|run|running"
             r"|put|putting|do|doing|have|having|let)\b(?=[^;.]{0,60}?\b(?:during|while|whilst"
             r"|alongside|together\s+with|at\s+the\s+same\s+time\s+as|in\s+parallel\s+with)\b)"
         ),

@@ -361,6 +361,8 @@ def _time_cues(
     return [] if kind is None else [Cue(kind, time.start(), time.end(), value)]
 
 
+_ELAPSED = re.compile(r"\s+(?:in|so\s+far|gone|done|down)\b(?=\s*(?:$|[,.;!]|and\b|halfway\b))")
+"""After an amount of time already spent: "1hr in", "two hours so far"."""
 _EACH_BEFORE = re.compile(r"\b\d+\s+[a-z]+,?\s+(?:each|every\s+one)\s+(?:\w+\s+)?$")
 _EACH_AFTER = re.compile(
     r"\s*per\s+(?!hour|set\b|sets\b|task\b|job\b|the\b|our\b|their\b|his\b|her\b|my\b)[a-z]+\b"
@@ -390,6 +392,8 @@ def _duration_cues(
             break
     d = parse_duration(chosen.group())
     if d is None or d.hours <= 0 or per_item(text, chosen.start(), chosen.end()):
+        return []
+    if _ELAPSED.match(text, chosen.end()):  # "wiring 1hr in, halfway there": time spent so far
         return []
     s, e = chosen.start(), chosen.end()
     sign = _PLUS.search(text[start:s])

@@ -287,6 +287,8 @@ class RobotLinks(LinkIndex):
             region = words[lo : hi + 1]
             caps, cap_end = self._capabilities(region)
             denied = self._denied(region)
+            if not caps and i > 0 and words[i - 1][1] is None:  # "prayer bot": s-prayer
+                caps = self._clipped(words[i - 1][0].text)
             caps = (caps | self._caps_of_word(noun)) - denied
             types = [t for t in sorted(self._heads[head]) if not denied & self._caps(t)]
             s = words[lo][0].start
@@ -315,6 +317,16 @@ class RobotLinks(LinkIndex):
             return ""
         caps, _ = self._capabilities([prev])
         return "" if caps else None
+
+    def _clipped(self, word: str) -> set[str]:
+        """Capabilities of a word that lost its first letter to autocorrect ("prayer bot" for
+        the sprayer bot): only for capability words of five letters or more."""
+        c = canon(word)
+        return {
+            cap
+            for phrase, cap in self._cap_phrases
+            if len(phrase) == 1 and len(phrase[0]) >= 5 and phrase[0][1:] == c
+        }
 
     def _caps(self, rt: str) -> set[str]:
         return set(self.project.robot_types[rt].capabilities)

@@ -88,7 +88,9 @@ _POLITE_IF = re.compile(
     r"|convenient|at\s+all\s+possible)\b"
 )
 """A polite "if" that supposes nothing: "move the inspection earlier if poss"."""
-_POLITE = re.compile(r"\b(?:(?:can|could|would|will)\s+you|please|pls|plz)\b")
+_POLITE = re.compile(
+    r"\b(?:(?:can|could|would|will)\s+(?:you|someone|somebody|anyone|anybody)|please|pls|plz)\b"
+)
 _REQUEST_IF = re.compile(
     r"\b(?:appreciate(?:d)?(?:\s+it)?|grateful|thankful|obliged|pleased|glad|happy|helpful)"
     r"\s+(?:\w+\s+)?if\b"
@@ -1062,7 +1064,7 @@ class _Reader:
 
     def _hedged(self, clause: Clause, cue: Cue) -> bool:
         outside = self.text[clause.start : cue.start] + " " + self.text[cue.end : clause.end]
-        return bool(_HEDGE.search(outside))
+        return bool(_HEDGE.search(_POLITE.sub(" ", outside)))  # "could you / someone" asks
 
     def _vague_settled(self, cue: Cue, views: list[_ClauseView], i: int) -> bool:
         """A vague "is delayed" next to a precise "an hour late" says nothing more."""

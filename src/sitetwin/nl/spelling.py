@@ -46,6 +46,7 @@ _ENGLISH = frozenset(
         hauling wording wanted wanting waiting writing wiring filled trained grilled
         started startled stolen stooped unchanged changing changed carries combines
         lifter lifters loader loaders carrier carriers hauler haulers trolley trolleys
+        planner planners
         """,
     )
 )

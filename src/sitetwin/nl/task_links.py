@@ -37,6 +37,9 @@ _COPY_BEFORE = re.compile(
 )
 
 
+_THOSE = re.compile(r"\b(?:those|these)\s+$")
+_THOSE_IN = re.compile(r"\b(?:those|these)\b")
+"""Before a name that points back: "installing *those* windows" (the set just said)."""
 _NAMED_AS_WORK = re.compile(r"\s+(?:task|job|work|activity|step|thing)s?\b")
 
 
@@ -215,6 +218,10 @@ class TaskLinks(LinkIndex):
         """
         m = _COPY_BEFORE.search(text[clause_start:s])
         q_start = clause_start + m.start() if m else s
+        those = _THOSE.search(text, max(0, s - 8), s) or _THOSE_IN.search(text, s, e)
+        said = self._set_said_before(text, s, g) if m is None and those else ()
+        if len(g.members) > 1 and said:  # "installing *those* windows": the set just said
+            return said, s
         if (
             m is None
             and len(g.members) > 1
@@ -238,6 +245,23 @@ class TaskLinks(LinkIndex):
         if g.key in self.project.tasks:
             return (g.key,), s
         return ((g.members[0],) if len(g.members) == 1 else ()), s
+
+    def _set_said_before(self, text: str, s: int, g: Group) -> tuple[str, ...]:
+        """The copy of the last set named before ``s`` in the text ("the glass for the second
+        window set ..., and installing those windows")."""
+        sets = list(_SET.finditer(text, 0, s))
+        if not sets:
+            return ()
+        last = sets[-1]
+        if last.group("all"):
+            return tuple(g.members)
+        word = last.group("o") or last.group("n") or ""
+        k = parse_ordinal(word) if last.group("o") else parse_number(word)
+        if word == "last":
+            return (g.members[-1],)
+        if k is None or not 1 <= k <= len(g.members) or k != int(k):
+            return ()
+        return (g.members[int(k) - 1],)
 
     def _names_next(self, text: str, pos: int) -> bool:
         """The next word after ``pos`` is a task word."""
