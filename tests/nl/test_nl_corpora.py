@@ -3,7 +3,10 @@
 non-native English, formal client letters, robot technicians' logs and end-of-shift
 summaries in ``messages_c``; supplier notices, Slack threads, radio logs, quoted mails,
 paper-style narratives with capability descriptions and hard distractors in
-``messages_de``, the former ``bench/corpora/fresh.jsonl`` of authors d and e), read as the
+``messages_de``, the former ``bench/corpora/fresh.jsonl`` of authors d and e;
+superintendent emails, forwards and a technician naming robots by what they are in
+``messages_f``; foreman texts, radio transcripts and a second-language engineer in
+``messages_g``, the former ``fresh2_f`` / ``fresh2_g``), read as the
 paper scores: robot down/up count as their type's number change of -1/+1. These are the
 authors' tune parts; their held-out parts are not in the repository.
 
@@ -27,9 +30,16 @@ from sitetwin.bench.narratives.messages import (
 from sitetwin.nl import interpret
 
 DATA = Path(__file__).parent / "data"
-CORPORA = ("messages_a.jsonl", "messages_b.jsonl", "messages_c.jsonl", "messages_de.jsonl")
+CORPORA = (
+    "messages_a.jsonl",
+    "messages_b.jsonl",
+    "messages_c.jsonl",
+    "messages_de.jsonl",
+    "messages_f.jsonl",
+    "messages_g.jsonl",
+)
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.88, "g": 0.94}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
@@ -57,6 +67,30 @@ MISSES = frozenset(
         "e-0127",
         "e-0137",
         "e-0139",
+        # messages_f, messages_g (the former bench/corpora/fresh2_f, _g): tuned on in round 5
+        "f-0005",
+        "f-0013",
+        "f-0027",
+        "f-0035",
+        "f-0038",
+        "f-0041",
+        "f-0049",
+        "f-0054",
+        "f-0069",
+        "f-0075",
+        "f-0087",
+        "f-0088",
+        "f-0094",
+        "f-0129",
+        "f-0137",
+        "f-0142",
+        "g-0024",
+        "g-0033",
+        "g-0038",
+        "g-0074",
+        "g-0078",
+        "g-0081",
+        "g-0085",
     ]
 )
 
@@ -90,6 +124,6 @@ def test_corpus_rate(author: str) -> None:
 
 
 def test_corpora_are_whole() -> None:
-    assert len(MESSAGES) == 640
+    assert len(MESSAGES) == 940
     assert len({m.id for m in MESSAGES}) == len(MESSAGES)
     assert {m.id for m in MESSAGES} >= MISSES
