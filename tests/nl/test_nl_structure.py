@@ -292,6 +292,13 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
     ("facade", "The drone is down. It should be back tomorrow.", [RobotDown(robot="DR-1")]),
     ("fitout", "One cart is down; it will be back after lunch.", [count("CT", -1)]),
     ("masonry", "The bricks were 1h late; the slab pour is on time.", [shift("M1", 1)]),
+    # --- a hard-wrapped email line that ends mid-phrase runs on
+    (
+        "fitout",
+        "Hi team, the plumbing install will take\n4 hours because of the\nextra risers. Thanks",
+        [dur("P2", 4)],
+    ),
+    ("facade", "The drone will be\nout of service today.", [RobotDown(robot="DR-1")]),
 ]
 
 

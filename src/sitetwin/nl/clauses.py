@@ -22,9 +22,16 @@ _CONNECTORS = (
     # "X - and Y": a spaced dash before a conjunction ("drilling - 45 min" is one clause)
     r"|\s-+\s+(?:and|also|plus|but|then|so)\b"
 )
+_RUN_ON = re.findall(
+    r"\w+",
+    "and or the to of a an be been being will would can could must should is are was were has "
+    "have had for with by at in on from into our their its this that these those than as so but "
+    "because while when if very more take takes taking need needs",
+)
+"""Words a hard-wrapped line may end on mid-sentence ("the painting will take\n2 hours")."""
 _LINE = (
     r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
-    r"|(?<![,&+/(-])(?<!\band)(?<!\bor)(?<!\bthe)(?<!\bto)(?<!\bof)\n\s*"
+    r"|(?<![,&+/(-])" + "".join(rf"(?<!\b{w})" for w in _RUN_ON) + r"\n\s*"
 )
 """A blank line, a line break before a list item, or one after a line that does not run on
 (chat turns, log lines, notes): a line says its own thing unless it ends mid-phrase."""
