@@ -408,6 +408,7 @@ NOTHING: list[str] = [
     "copy, the camera bot is clear of the lift now. Out.",
     "the spare sprayer we got last week is fine, and the cargo robot is fine too",
     "painting 40 min in, about halfway",
+    "Progress: the conduit was moved up this morning and the first window set is glazed.",
     "the inspection robot carried out its morning scan, all good",
     "sprayer was cleaned out overnight, ready as planned",
     "the camera bot can't get under the scaffold so it went round the other way",

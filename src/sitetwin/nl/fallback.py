@@ -285,6 +285,19 @@ def _robot_cues(text: str, start: int, end: int, words: dict[str, list[Token]]) 
     return []
 
 
+_NOUN_AFTER = re.compile(r"\s+(?!then\b|and\b|before\b|so\b|of\b|please\b|thing\b)[a-z]")
+
+
+def _ordinal(text: str, tok: Token) -> bool:
+    """ "The *first* window set", "first floor": a count of things, not an order of work."""
+    if tok.text != "first":
+        return False
+    before = text[max(0, tok.start - 5) : tok.start]
+    return bool(re.search(r"\b(?:the|a|our|its|their)\s+$", before)) or bool(
+        _NOUN_AFTER.match(text, tok.end)
+    )
+
+
 def _pair_cues(
     text: str,
     start: int,
@@ -300,6 +313,9 @@ def _pair_cues(
         return [Cue(kind, tok.start, tok.end)]
     if link := _LINKED.search(body):  # "X and Y are no longer linked"
         return [Cue(Kind.DEP_REMOVE_PAIR, start + link.start(), start + link.end())]
+    words = {**words, "order": [t for t in words.get("order", []) if not _ordinal(text, t)]}
+    if not words["order"]:
+        del words["order"]
     if "order" not in words:
         if "sharing" in words:  # "share a crane": one at a time
             tok = words["sharing"][0]
