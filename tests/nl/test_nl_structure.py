@@ -299,6 +299,9 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         [dur("P2", 4)],
     ),
     ("facade", "The drone will be\nout of service today.", [RobotDown(robot="DR-1")]),
+    # --- work named by its verb is an antecedent; a fault "again" is no robot back
+    ("masonry", "Plastering was delayed 30 min this morning but it's on track now.", []),
+    ("fitout", "Test rig down. It's the gauge again.", [RobotDown(robot="PT-1")]),
 ]
 
 

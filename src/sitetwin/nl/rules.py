@@ -265,10 +265,17 @@ def _named(view: _ClauseView) -> list[Named]:
     return sorted([*view.tasks, *view.robots], key=lambda m: m.start)
 
 
-def _antecedent(named: list[Named], verbs: frozenset[str]) -> Named | None:
+def _antecedent(named: list[Named], verbs: frozenset[str], text: str) -> Named | None:
     """The task or robot named last, if it was settled: what "it" stands for next. A bare
-    task verb ("... were *delivered* to the wrong gate") names no thing."""
-    things = [m for m in named if not (isinstance(m, TaskMention) and m.words and m.words <= verbs)]
+    task verb ("... were *delivered* to the wrong gate") names no thing; work named by its
+    verb ("the drilling") does."""
+
+    def verb(m: Named) -> bool:
+        if not (isinstance(m, TaskMention) and m.words and m.words <= verbs):
+            return False
+        return m.ambiguous or text[m.start : m.end].endswith(("ed", "ght"))
+
+    things = [m for m in named if not verb(m)]
     if not things:
         return None
     last = things[-1]
@@ -532,7 +539,7 @@ class _Reader:
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
-            ante = _antecedent(named, self._verb_canons)
+            ante = _antecedent(named, self._verb_canons, self.text)
             carried = False
             if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
                 asks = view.clause.sentence in asking
@@ -1494,6 +1501,12 @@ class _Reader:
         near = self.text[max(0, cue.start - 30) : cue.end + 25]
         if cue.kind is Kind.ROBOT_BACK and _FUTURE.search(near) and self._down_here(rt):
             return  # "the sprayer is down. It should be back tomorrow": down until then
+        if (
+            cue.kind is Kind.ROBOT_BACK
+            and self.text[cue.start : cue.end] == "again"
+            and self._down_here(rt)
+        ):
+            return  # "Sprayer down. It's the nozzle again": the fault again, not the robot back
         if cue.kind is Kind.ROBOT_BACK and self._undown(rt):
             return  # "the sprayer was down for 20 minutes but it's back up": no change
         if cue.kind is Kind.ROBOT_BACK:
