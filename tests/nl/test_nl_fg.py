@@ -314,6 +314,14 @@ SPOKEN += [
 ]
 
 
+SPOKEN += [
+    (
+        "drilling 40 min. also it has to be done by hr 2 or the sparky cant start the conduit",
+        [SetDuration(task="T6", hours=2 / 3), SetDeadline(task="T6", hours=2)],
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), SPOKEN)
 def test_spoken_corrections_and_lists(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())

@@ -367,6 +367,7 @@ _OWN_VERB = re.compile(
     r"\b(?:is|are|was|were|has|have|had|will|would|can|could|must|should|got|gets|went|fine|ok"
     r"|okay|working|running|stays|remains)\b|'s\b|'re\b"
 )
+_SENTENCE_MARK = re.compile(r"[.!?\n]")
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
@@ -1104,6 +1105,11 @@ class _Reader:
         if before:
             heads = [m for m in before if not m.modifier]
             return (heads or before)[-1], False
+        it = _PRONOUN.search(self.text, lo, cue.start)
+        named_before = it is not None and any(m.end <= it.start() for m in tasks)
+        if it and not named_before and (said := self._subject_before(history, view.clause.start)):
+            # "conduit install 1hr 15. also it has to finish by hr five or ... wiring": it
+            return replace(said, start=it.start(), end=it.end()), True
         after = [m for m in tasks if m.start >= cue.end and m.end <= hi]
         if after:
             return after[0], False
@@ -1115,6 +1121,19 @@ class _Reader:
         if earlier:
             return earlier[-1], True
         return None
+
+    def _subject_before(self, history: list[TaskMention], start: int) -> TaskMention | None:
+        """The subject of the last sentence before ``start`` that named a task: its first
+        settled task ("The inspection must wait for the duct. And *it* ..." is the
+        inspection)."""
+        said = [m for m in history if m.end <= start]
+        if not said:
+            return None
+        cut = max(
+            (k.end() for k in _SENTENCE_MARK.finditer(self.text, 0, said[-1].start)), default=0
+        )
+        first = [m for m in said if m.start >= cut and m.targets and not m.modifier]
+        return first[0] if first else None
 
     def _subject_cue(
         self,
