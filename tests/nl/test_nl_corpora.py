@@ -39,7 +39,7 @@ CORPORA = (
     "messages_g.jsonl",
 )
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.88, "g": 0.94}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.88, "g": 0.95}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
