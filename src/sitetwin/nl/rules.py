@@ -466,6 +466,8 @@ class _Reader:
     out: list[Draft | Clarification] = field(default_factory=list)
     _emitted: list[tuple[int, int]] = field(default_factory=list)
     """The span (of the repaired text) of every draft emitted, in order."""
+    _clauses: list[Clause] = field(default_factory=list)
+    """The text's clauses, split once (``run``)."""
     _undone: set[str] = field(default_factory=set)
     """Robot types said to be down and then back in this message."""
     _last: tuple[Cue, float] | None = None
@@ -522,7 +524,7 @@ class _Reader:
     # ---------------------------------------------------------------------------- pass
 
     def run(self) -> None:
-        clauses = split_clauses(self.text)
+        clauses = self._clauses = split_clauses(self.text)
         asking = {c.sentence for c in clauses if _REQUEST_IF.search(c.text)}
         quiet = {c.sentence for c in clauses if _NO_IMPACT.search(c.text)}
         if any(_ALL_QUIET.match(c.text) for c in clauses):  # "... back within 10 min. No impact."
@@ -1649,7 +1651,7 @@ class _Reader:
     def _recaps(self) -> list[tuple[int, int]]:
         """Sentences that say again what was said ("as mentioned", "to confirm", "final:")."""
         sentences: dict[int, list[Clause]] = {}
-        for c in split_clauses(self.text):
+        for c in self._clauses:
             sentences.setdefault(c.sentence, []).append(c)
         out: list[tuple[int, int]] = []
         for clauses in sentences.values():
