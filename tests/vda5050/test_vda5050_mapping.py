@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ from sitetwin.errors import FileFormatError, InvalidValueError
 from sitetwin.fleet.adapter import RobotAdapter, TaskOrder
 from sitetwin.fleet.vda5050 import VdaSettings, make_adapter
 from sitetwin.fleet.vda5050.actions import WORK_ACTION, base_task, choose_rule, task_stops
+from sitetwin.fleet.vda5050.adapter import VdaAdapter
 from sitetwin.fleet.vda5050.broker import BrokerSettings
 from sitetwin.fleet.vda5050.clock import SiteClock
 from sitetwin.fleet.vda5050.emulator.run import EmulatorOptions, make_vehicles
@@ -445,6 +447,62 @@ def test_make_adapter_gives_a_robot_adapter() -> None:
         }
     )
     assert (env.host, env.port, env.username) == ("h", 1, "x")
+
+
+class _QuietLink:
+    """Stands in for the adapter's link: ``waiting`` says whether states wait to be handed
+    over; nothing goes anywhere."""
+
+    connected = True
+    connects = 1
+
+    def __init__(self, waiting: bool) -> None:
+        self.waiting = waiting
+
+    def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
+        del topic, payload, retain
+
+    async def close(self) -> None:
+        pass
+
+
+@pytest.mark.parametrize("waiting", [False, True])
+def test_a_burst_of_dispatches_lets_waiting_states_in_between(waiting: bool) -> None:
+    """With states read and waiting for the loop, each dispatch gives the loop a turn, so the
+    vehicles' answers to the first orders of a burst are handled before the last are built;
+    with none waiting, a burst goes out without a pause."""
+
+    async def main() -> list[int]:
+        adapter = make_adapter(VdaSettings(), project=paper_case_study())
+        assert isinstance(adapter, VdaAdapter)
+        adapter._link = _QuietLink(waiting)  # type: ignore[assignment]
+        turns = 0
+
+        async def other() -> None:
+            nonlocal turns
+            while True:
+                turns += 1
+                await asyncio.sleep(0)
+
+        task = asyncio.get_running_loop().create_task(other())
+        await asyncio.sleep(0)
+        seen = []
+        for i in range(5):
+            await adapter.dispatch(
+                TaskOrder(
+                    order_id=f"T{i}#1", task=f"T{i + 1}", robots=("R1-1",), duration_hours=0.1
+                )
+            )
+            seen.append(turns)
+        task.cancel()
+        await adapter.close()
+        return seen
+
+    seen = asyncio.run(main())
+    if waiting:
+        assert seen == sorted(set(seen)) and len(set(seen)) == 5  # a turn after each
+    else:
+        assert len(set(seen)) == 1  # no turn in between
 
 
 def test_a_tracked_team_finds_its_work_in_an_order_it_continued() -> None:

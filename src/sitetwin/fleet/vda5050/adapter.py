@@ -9,7 +9,9 @@ cancel, no stop; a hold that runs out is cancelled then. Otherwise
 ``pause``/``resume`` are ``startPause``/``stopPause`` instant actions. An order goes to a vehicle
 once it has reported a state with no order under way (its first node is where it stands); until
 the vehicle's state shows an update it is resent — after ``resend_after_s``, when we reconnect
-to the broker, and when the vehicle comes back ONLINE.
+to the broker, and when the vehicle comes back ONLINE. A dispatch gives the loop a turn when
+states wait to be handled (``Link.waiting``): in a burst, the answers to its first orders are
+handled before its last are built, not after all of them.
 
 In: ``state``, ``connection`` and ``factsheet`` of every vehicle in the fleet file. Each
 message is parsed, checked against the VDA 5050 schema of its version, matched to its topic's
@@ -203,6 +205,8 @@ class VdaAdapter:
         for rid in order.robots:
             self._vehicle(rid).team = order.order_id
         self._send_pending(team)
+        if self._link is not None and self._link.waiting:
+            await asyncio.sleep(0)  # states came in: handle them before the next order
 
     async def cancel(self, order_id: str) -> None:
         self._start()

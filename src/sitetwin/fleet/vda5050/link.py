@@ -236,6 +236,11 @@ class Link:
             why = self.last_error or "no answer"
             raise BrokerError(f"cannot connect to the MQTT broker at {self.broker.url}: {why}")
 
+    @property
+    def waiting(self) -> bool:
+        """Messages paho's thread has read that the loop has not handed over yet."""
+        return bool(self._incoming)
+
     def publish(self, topic: str, payload: bytes, *, retain: bool = False) -> None:
         """Send at QoS 1; while disconnected paho queues it (owners resend on reconnect too).
 
