@@ -322,6 +322,13 @@ SPOKEN += [
 ]
 
 
+SPOKEN += [
+    ("the wiring will take longer, about 3 hours", [SetDuration(task="T12", hours=3)]),
+    ("painting is going to run long, maybe 90 minutes", [SetDuration(task="T13", hours=1.5)]),
+    ("wiring 30 min longer", [SetDuration(task="T12", hours=2.5)]),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), SPOKEN)
 def test_spoken_corrections_and_lists(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())

@@ -377,6 +377,7 @@ def _time_cues(
     return [] if kind is None else [Cue(kind, time.start(), time.end(), value)]
 
 
+_BREAK = re.compile(r"[,:;]|\s-+\s")
 _ELAPSED = re.compile(r"\s+(?:in|so\s+far|gone|done|down)\b(?=\s*(?:$|[,.;!]|and\b|halfway\b))")
 """After an amount of time already spent: "1hr in", "two hours so far"."""
 _EACH_BEFORE = re.compile(r"\b\d+\s+[a-z]+,?\s+(?:each|every\s+one)\s+(?:\w+\s+)?$")
@@ -427,8 +428,9 @@ def _duration_cues(
         return [Cue(Kind.SHIFT, s, e, d.hours)]
 
     def near(name: str) -> bool:  # "45 mins longer", "an extra 15 minutes", not "extra panels"
-        return any(
-            s - 14 <= t.start < s or (t.end <= e + 12 and text[e : t.start].isspace())
+        return any(  # "will take longer, about 3 hours": the new length, said after a break
+            (s - 14 <= t.start < s and not _BREAK.search(text, t.end, s))
+            or (t.end <= e + 12 and text[e : t.start].isspace())
             for t in words.get(name, [])
         )
 
