@@ -195,6 +195,12 @@ GOING_AND_COMING: list[tuple[str, list[Change]]] = [
 ]
 
 
+GOING_AND_COMING += [
+    ("cargo bots x3 from monday", [RobotCount(robot_type="R1", delta=1)]),
+    ("R2 x1 today, the other one is in the shop", [RobotCount(robot_type="R2", delta=-1)]),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), GOING_AND_COMING)
 def test_a_robot_sent_away_or_back(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())

@@ -22,6 +22,7 @@ from sitetwin.nl.numbers import (
     TIMEPOINT,
     parse_duration,
     parse_factor,
+    parse_number,
     parse_timepoint,
 )
 
@@ -69,6 +70,8 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
             value = next((f for k, f in _FACTOR_WORDS.items() if raw.startswith(k)), None)
     elif kind is Kind.CLOCK:
         value = None
+    elif kind is Kind.ROBOT_TOTAL:  # "sprayer x2": how many there are now
+        value = parse_number(raw)
     else:
         value = parse_timepoint(raw)
     return kind, value, end

@@ -66,6 +66,11 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|\b(?:will|we'll|we\s+will|we're\s+going\s+to)\s+have\b(?=[^.;]*\bon\s+site\b)"
         ),
     ),
+    # "sprayer x2 from tomorrow", "R3 x2 now": a robot and how many of it there are
+    Spec(
+        Kind.ROBOT_TOTAL,
+        pattern(r"(?<=[a-z0-9]\s)x\s?(?P<v>[1-9])\b(?!\s*(?:h|hrs?|hours?|mins?|minutes?|m)\b)"),
+    ),
     Spec(
         Kind.ROBOT_TOTAL,
         pattern(

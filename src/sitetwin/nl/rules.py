@@ -41,6 +41,7 @@ from sitetwin.nl.numbers import (
     DURATION,
     NUMBER,
     TIME_OR_DURATION,
+    Count,
     compiled,
     parse_count,
     parse_duration,
@@ -1447,7 +1448,7 @@ class _Reader:
         before = [r for r in view.robots if r.start >= lo and r.end <= cue.start]
         after = [r for r in view.robots if r.start >= cue.end and r.end <= hi]
         inside = [r for r in view.robots if r.start < cue.end and cue.start < r.end]
-        if cue.kind is Kind.ROBOT_TOTAL:  # "down to *one cargo robot*"
+        if cue.kind is Kind.ROBOT_TOTAL and cue.value is None:  # "down to *one cargo robot*"
             before = []
         if after and _ACTIVE.match(self.text, cue.start, cue.end):
             before = []  # "the rental company has delivered *two robots*": the object
@@ -1539,6 +1540,8 @@ class _Reader:
             if down or n is None:  # "all ... are back" and none is down: nothing changes
                 return
         if cue.kind is Kind.ROBOT_TOTAL:
+            if cue.value is not None:  # "sprayer x2"
+                count = Count(int(cue.value))
             if count is None or count.n is None:
                 self.ask(f"How many {label} robots are left?", span, [rt], "amount")
                 return
