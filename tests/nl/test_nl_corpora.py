@@ -39,7 +39,7 @@ CORPORA = (
     "messages_g.jsonl",
 )
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.89, "g": 0.95}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
@@ -74,7 +74,6 @@ MISSES = frozenset(
         "f-0035",
         "f-0038",
         "f-0041",
-        "f-0054",
         "f-0069",
         "f-0075",
         "f-0087",
@@ -86,7 +85,6 @@ MISSES = frozenset(
         "g-0033",
         "g-0038",
         "g-0074",
-        "g-0078",
         "g-0081",
         "g-0085",
     ]

@@ -27,6 +27,7 @@ from sitetwin.changes import (
     AddDependency,
     Change,
     RemoveConflict,
+    RemoveDependency,
     RobotCount,
     RobotDown,
     SetDeadline,
@@ -392,6 +393,18 @@ EMAILS += [
         [SetEarliestStart(task="T2.2", hours=2), SetDuration(task="T8.2", hours=1.5)],
     ),
     ("the prayer robot has a clogged nozzle, it's down", [RobotDown(robot="R6-1")]),
+]
+
+
+EMAILS += [
+    (
+        "The wiring must be finished before the second windows go in - they share the lift.",
+        [AddDependency(task="T12", successor="T9.2")],
+    ),
+    (
+        "We don't need the painting waiting on the wiring anymore, it's a different floor.",
+        [RemoveDependency(task="T12", successor="T13")],
+    ),
 ]
 
 

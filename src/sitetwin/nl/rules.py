@@ -369,6 +369,10 @@ _OWN_VERB = re.compile(
     r"|okay|working|running|stays|remains)\b|'s\b|'re\b"
 )
 _SENTENCE_MARK = re.compile(r"[.!?\n]")
+_ANYMORE = re.compile(r"\b(?:any\s*more|no\s+longer|any\s+longer)\b")
+_NEED_NOT = re.compile(
+    r"\b(?:don't|do\s+not|doesn't|does\s+not|won't|no\s+need|needn't)\s+(?:need|have|want|require)?"
+)
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
@@ -1009,6 +1013,14 @@ class _Reader:
                 and any(_RELATIVE.fullmatch(t, r.end, c.start) for r in robots if r.end <= c.start)
             )
         ]
+        cues = [  # "we don't need X waiting on Y anymore": an order lifted
+            replace(c, kind=Kind.DEP_REMOVE)
+            if c.kind is Kind.DEP_ADD
+            and _ANYMORE.search(t, c.end, clause.end)
+            and _NEED_NOT.search(t, clause.start, c.start)
+            else c
+            for c in cues
+        ]
         cues = [  # "we had to send one of the two R2s back": it goes, it does not come
             replace(c, kind=Kind.ROBOT_DOWN)
             if c.kind is Kind.ROBOT_BACK
@@ -1633,6 +1645,7 @@ class _Reader:
         items = _once(self.out, self._recaps(), quoted_spans(self.original))
         if says_unsure(self.text):  # "... no idea which delivery they mean": asked back
             items = [self._unsure(d) for d in items]
+        items = _unordered(items)
         return settle(self.original, self.project, backend, items)
 
     def _unsure(self, item: Draft | Clarification) -> Draft | Clarification:
@@ -1706,6 +1719,26 @@ def _once(
             ]
         out.append(item)
     return out
+
+
+def _unordered(items: list[Draft | Clarification]) -> list[Draft | Clarification]:
+    """Without a conflict between two tasks the message also orders ("drilling must be done
+    before the frames go in - the rig needs the same platform"): one after the other, they
+    cannot overlap anyway."""
+    ordered = {
+        frozenset((d.change.task, d.change.successor))
+        for d in items
+        if isinstance(d, Draft) and isinstance(d.change, AddDependency)
+    }
+    return [
+        d
+        for d in items
+        if not (
+            isinstance(d, Draft)
+            and isinstance(d.change, AddConflict)
+            and frozenset(d.change.tasks) in ordered
+        )
+    ]
 
 
 def _inside(d: Draft, spans: Sequence[tuple[int, int]]) -> bool:

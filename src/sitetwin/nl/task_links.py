@@ -37,6 +37,8 @@ _COPY_BEFORE = re.compile(
 )
 
 
+_GOES_IN = re.compile(r"\s+(?:go|goes|went|going|gone|are|is|get|gets|got)\s+(?:put\s+)?in\b")
+"""After a thing: it is installed ("before the first frames go in")."""
 _THOSE = re.compile(r"\b(?:those|these)\s+$")
 _THOSE_IN = re.compile(r"\b(?:those|these)\b")
 """Before a name that points back: "installing *those* windows" (the set just said)."""
@@ -263,6 +265,11 @@ class TaskLinks(LinkIndex):
             return ()
         return (g.members[int(k) - 1],)
 
+    def _installs(self, tid: str) -> bool:
+        """The task's name starts with the verb "install" (or a word for it)."""
+        words = [canon(w) for w in re.findall(r"[a-z]+", self.project.tasks[tid].label.lower())]
+        return bool(words) and words[0] == canon("install")
+
     def _names_next(self, text: str, pos: int) -> bool:
         """The next word after ``pos`` is a task word."""
         m = re.match(r"\s*([a-z]+)", text[pos:])
@@ -376,6 +383,8 @@ class TaskLinks(LinkIndex):
             if c not in self.transport and nouns <= self.nouns(c)
         ]
         best = [c for extra, c in fits if extra == min(fits)[0]] if fits else []
+        if len(best) > 1 and _GOES_IN.match(text, m.end):  # "before the frames go in"
+            best = [c for c in best if self._installs(c)] or best
         if len(best) != 1:
             return m
         group = self._groups[self._group_of[best[0]]]
