@@ -408,6 +408,15 @@ EMAILS += [
 ]
 
 
+EMAILS += [
+    (  # said apart, as in the paper's narratives, both count
+        "Drilling must not happen while the frame install is going on. Also, drilling cannot "
+        "start until the window frame installation has been completed.",
+        [AddConflict(tasks=("T6", "T8")), AddDependency(task="T8", successor="T6")],
+    ),
+]
+
+
 @pytest.mark.parametrize(("text", "expected"), EMAILS)
 def test_email_phrasings(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())

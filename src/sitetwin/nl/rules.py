@@ -1645,7 +1645,7 @@ class _Reader:
         items = _once(self.out, self._recaps(), quoted_spans(self.original))
         if says_unsure(self.text):  # "... no idea which delivery they mean": asked back
             items = [self._unsure(d) for d in items]
-        items = _unordered(items)
+        items = _unordered(items, [self._repaired.span(c.start, c.end) for c in self._clauses])
         return settle(self.original, self.project, backend, items)
 
     def _unsure(self, item: Draft | Clarification) -> Draft | Clarification:
@@ -1721,12 +1721,18 @@ def _once(
     return out
 
 
-def _unordered(items: list[Draft | Clarification]) -> list[Draft | Clarification]:
-    """Without a conflict between two tasks the message also orders ("drilling must be done
-    before the frames go in - the rig needs the same platform"): one after the other, they
-    cannot overlap anyway."""
+def _unordered(
+    items: list[Draft | Clarification], clauses: Sequence[tuple[int, int]]
+) -> list[Draft | Clarification]:
+    """Without a conflict read in the very clause that orders the same two tasks ("drilling
+    must be done before the frames go in - the rig needs the same platform"): it gives the
+    reason for the order. Said on its own elsewhere, a conflict stays (as in the paper)."""
+
+    def clause_of(d: Draft) -> int:
+        return next((k for k, (s, e) in enumerate(clauses) if s <= d.span[0] < e), -1)
+
     ordered = {
-        frozenset((d.change.task, d.change.successor))
+        (frozenset((d.change.task, d.change.successor)), clause_of(d))
         for d in items
         if isinstance(d, Draft) and isinstance(d.change, AddDependency)
     }
@@ -1736,7 +1742,7 @@ def _unordered(items: list[Draft | Clarification]) -> list[Draft | Clarification
         if not (
             isinstance(d, Draft)
             and isinstance(d.change, AddConflict)
-            and frozenset(d.change.tasks) in ordered
+            and (frozenset(d.change.tasks), clause_of(d)) in ordered
         )
     ]
 
