@@ -183,7 +183,7 @@ def test_reversed_instance_turns_precedences_around() -> None:
     assert all(d.release == 0 and d.deadline is None for d in back.tasks.values())
 
 
-def test_makespan_only_solves_follow_the_earliest_start_strategy() -> None:
+def test_the_earliest_start_strategy_reaches_the_solver() -> None:
     """The model carries the start-time strategy and the solver's one full search uses it."""
     inst = build_instance(random_rcpsp(2, n=8, resources=2), MAKESPAN)
     pm = pooled.PooledModel(inst)
@@ -191,7 +191,20 @@ def test_makespan_only_solves_follow_the_earliest_start_strategy() -> None:
     (strategy,) = pm.model.proto.search_strategy
     starts = {pm.vars[t].start.index for t in inst.tasks}
     assert {e.vars[0] for e in strategy.exprs} == starts
-    s = new_solver(MAKESPAN, 1.0, tasks=8, makespan_only=True)
+    s = new_solver(MAKESPAN, 1.0, tasks=8, makespan_only=True, start_search=True)
     assert list(s.parameters.subsolvers) == ["fixed"] and s.parameters.num_full_subsolvers == 1
-    weighted = new_solver(MAKESPAN, 1.0, tasks=8)
-    assert "fixed" not in list(weighted.parameters.subsolvers)
+    pooled_only = new_solver(MAKESPAN, 1.0, tasks=8, makespan_only=True)
+    assert "fixed" not in list(pooled_only.parameters.subsolvers)
+
+
+def test_only_robot_by_robot_makespan_solves_branch_on_starts(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """MSPSP-like solves add the strategy; RCPSP-like (pooled) ones keep CP-SAT's search."""
+    calls: list[bool] = []
+    monkeypatch.setattr(
+        pooled.PooledModel, "branch_on_starts", lambda self: calls.append(self.inst.assignment)
+    )
+    solve(random_mspsp(1), MAKESPAN)
+    solve(random_rcpsp(1, n=8, resources=2), MAKESPAN)
+    assert calls == [True]

@@ -142,11 +142,13 @@ def new_solver(
     tasks: int = 0,
     cliques: bool = False,
     makespan_only: bool = False,
+    start_search: bool = False,
 ) -> cp_model.CpSolver:
     """A CP-SAT solver with the options' limits, workers and seed, tuned to the size.
 
     ``cliques``: the model has conflict cliques (NoOverlaps of three or more tasks).
     ``makespan_only``: nothing but the makespan is minimised (RCPSP-like benchmarks).
+    ``start_search``: the model has the earliest-start strategy (robot-by-robot makespan).
     """
     s = cp_model.CpSolver()
     s.parameters.max_time_in_seconds = time_limit
@@ -173,14 +175,16 @@ def new_solver(
     # proof needs): finding the optimum is the hard part, and CP-SAT's default of one search
     # plus LNS finds it where two searches do not (J30, 11 hardest at 10 s: 7 vs 2 at the
     # optimum) and proves the mid-hard ones no slower (9 that take 1-7 s: 1.2 vs 2.0 s CPU).
-    # The one search follows the model's strategy (earliest start first, see
-    # ``PooledModel.branch_on_starts``): with learned clauses that is a schedule-building
-    # search, which proves where CP-SAT's own heuristics wander. With the list-schedule
-    # hints, against the default search without them (A/B side by side, 10 s): MSPSP
-    # 1a/2c, 46 hard instances, 37 vs 33 at the optimum and 18 vs 11 proven; J30, the 38
-    # hardest, level (34 vs 35, 24 vs 23). Against the default search with the same hints:
-    # Brandimarte at 30 s level. Luby restarts in this search proved less (3 vs 8 of 17).
-    if options.workers == 2 and makespan_only:
+    # With robots chosen one by one (MSPSP-like) the one search follows the model's
+    # strategy (earliest start first, ``PooledModel.branch_on_starts``): with learned
+    # clauses that is a schedule-building search, which proves where CP-SAT's own
+    # heuristics wander among the robot literals. With the robot-by-robot hints, against
+    # the default search without them (A/B side by side, 10 s): MSPSP 1a/2c, 46 hard
+    # instances, 37 vs 33 at the optimum and 18 vs 11 proven. On pooled models it is no
+    # gain: J30's 38 hardest level (34 vs 35 at the optimum, 24 vs 23 proven), the full
+    # J30 469 proven against 472, Brandimarte at 30 s level; Luby restarts in this search
+    # proved less (MSPSP, 3 vs 8 of 17).
+    if options.workers == 2 and start_search:
         s.parameters.subsolvers.append("fixed")
         s.parameters.num_full_subsolvers = 1
     return s

@@ -123,7 +123,7 @@ class _Solve:
         first = PooledModel(self.inst, redundant=self.for_makespan)
         first.model.minimize(first.makespan)
         self._hint_previous(first)
-        if self._makespan_only():
+        if self._robot_by_robot_makespan():
             first.branch_on_starts()
         s1 = self._solver(self._first_phase_limit())
         st1 = s1.solve(first.model)
@@ -165,7 +165,12 @@ class _Solve:
             tasks=len(self.inst.tasks),
             cliques=self._cliques,
             makespan_only=self._makespan_only(),
+            start_search=self._robot_by_robot_makespan(),
         )
+
+    def _robot_by_robot_makespan(self) -> bool:
+        """Makespan alone with robots chosen one by one (MSPSP-like): search on starts."""
+        return self._makespan_only() and self.inst.assignment
 
     @cached_property
     def redundant(self) -> Redundant:
