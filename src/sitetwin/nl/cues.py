@@ -70,7 +70,7 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
             value = next((f for k, f in _FACTOR_WORDS.items() if raw.startswith(k)), None)
     elif kind is Kind.CLOCK:
         value = None
-    elif kind is Kind.ROBOT_TOTAL:  # "sprayer x2": how many there are now
+    elif kind in (Kind.ROBOT_TOTAL, Kind.ROBOT_ADDED):  # "sprayer x2", "R2 fleet +1"
         value = parse_number(raw)
     else:
         value = parse_timepoint(raw)

@@ -33,7 +33,9 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|taken\s+off\s+site|withdrawn|reassigned|sent\s+(?:away|back|elsewhere"
             r"|to\s+another\s+site)|recalled|stolen|decommissioned)"
             r"|(?:leaving|left|leave)\s+the\s+site|lose|losing|crashed|tipped\s+over|fell\s+over"
-            r"|back\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier|factory)"
+            r"|(?:back|returned)\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|base|vendor|supplier"
+            r"|factory)|sent\s+(?:off\s+|away\s+)?for\s+(?:repairs?|maintenance|servicing|service)"
+            r"|out\s+of\s+use"
             r"|not\s+(?:ok|okay|usable|safe\s+to\s+use|fit\s+for\s+use)"
             r"|dropped\s+off\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid)"
             r"|(?:would|will|did|does)\s*(?:not|n't)\s+(?:re)?(?:boot|start|power\s+on)"
@@ -53,7 +55,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|\b(?:was|were|been|got|get|being|be|has|have|had)\s+delivered\b"
             r"|\b(?:will\s+|to\s+)?(?:join|joins|joined|joining)\s+(?:the|our)\s+(?:team|fleet|crew)\b"
             r"|\b(?:dropped\s+off(?!\s+(?:the\s+)?(?:network|wifi|wi-fi|radio|comms|grid))"
-            r"|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us)\b"
+            r"|took\s+delivery\s+of|taken\s+delivery\s+of|lent\s+us|lend(?:ing)?\s+(?:you|us))\b"
         ),
         strong=True,
     ),
@@ -61,10 +63,19 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_ADDED,
         pattern(
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
-            r"|deployed|got|get|getting|acquired)\b|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
+            r"|deployed|got|get|getting|acquired)\b(?!\s+(?:sent|taken|pulled|removed|stuck|broken"
+            r"|damaged|stolen|recalled))|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
             r"|\b(?:will|we'll|we\s+will|we're\s+going\s+to)\s+have\b(?=[^.;]*\bon\s+site\b)"
         ),
+    ),
+    # "R2 fleet +1 from Leeds": more of a robot (not "+1h", a length)
+    Spec(
+        Kind.ROBOT_ADDED,
+        pattern(
+            r"(?<=[a-z0-9]\s)\+\s?(?P<v>[1-9])(?![\d.,:])(?!\s*(?:h|hrs?|hours?|mins?|minutes?|m)\b)"
+        ),
+        strong=True,
     ),
     # "sprayer x2 from tomorrow", "R3 x2 now": a robot and how many of it there are
     Spec(
@@ -89,7 +100,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|factory))(?:\s+(?:in\s+service|online|up|in\s+action|to\s+work|on\s+site"
             r"|in\s+operation))?(?!\s+(?:in|within|after|by|at|around)\s)|repaired|fixed|working\s+again|running\s+again|(?<!acting\s)up\s+again"
             r"|online\s+again|operational(?:\s+again)?|recharged|charged\s+(?:again|up)"
-            r"|fully\s+charged|available\s+again|returned|restored|up\s+and\s+running"
+            r"|fully\s+charged|available\s+again|returned(?!\s+to\s+(?:the\s+)?(?:depot|yard|shop"
+            r"|workshop|base|vendor|supplier|factory))|restored|up\s+and\s+running"
             r"|in\s+service\s+again)\b"
         ),
     ),

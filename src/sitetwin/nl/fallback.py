@@ -67,7 +67,9 @@ _NEGATION = re.compile(
     r"\b(?:not|never|no|nothing|isn't|aren't|wasn't|won't|doesn't|don't|can't|cannot|cant)\b"
 )
 _RELEASE = re.compile(r"\b(?:no\s+longer|anymore|any\s+more|not\s+any\s+longer)\b")
-_TO_DEPOT = re.compile(r"\bback\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)")
+_TO_DEPOT = re.compile(
+    r"\b(?:back|returned)\s+to\s+(?:the\s+)?(?:depot|yard|shop|workshop|store|base|vendor)"
+)
 _BACK_UP = re.compile(r"\bback\s+(?:up|online|in|on|from|to\s+work|again)\b|\bfixed|\brepaired")
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _INSTEAD = re.compile(r"\b(?:instead\s+of|rather\s+than|not|vs\.?|versus|from)\s*$")
@@ -128,7 +130,9 @@ _GO_AHEAD = re.compile(r"\b(?:may|can|could)\s+(?:now\s+)?(?:go\s+ahead|start|be
 _B4 = re.compile(r"\bb4\b")
 _FINE = re.compile(
     r"\b(?:fine|ok|okay|good\s+to\s+go|nominal|no\s+(?:issues?|problems?|downtime)|on\s+(?:time|track"
-    r"|schedule)|as\s+planned|at\s+100(?=\s*%)|still\s+(?:working|running|going)|running\s+slow(?:er)?|slower)\b"
+    r"|schedule)|as\s+planned|at\s+100(?=\s*%)|still\s+(?:working|running|going)|running\s+slow(?:er)?|slower"
+    r"|(?:swap|swapped|change|replacement|service|repairs?)\s+(?:is\s+|was\s+)?(?:done|complete|completed"
+    r"|finished))\b"
 )
 
 

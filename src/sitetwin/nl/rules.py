@@ -247,7 +247,7 @@ _DELAY_WORD = re.compile(r"\b(?:delayed|late|behind|pushed\s+back|held\s+up|slip
 _ACTIVE = re.compile(r"(?:has|have|had)\s+delivered\b")
 _PART_OF_THEM = re.compile(r"\b(?P<n>one|two|three|both|all|\d)\s+of\s+them\b")
 _FUTURE = re.compile(
-    r"\b(?:will|should|shall|expected|tomorrow|later|next|soon|tonight|going\s+to|hopefully)\b"
+    r"\b(?:will|should|shall|might|expected|tomorrow|later|next|soon|tonight|going\s+to|hopefully)\b"
 )
 """A robot "back tomorrow" is down until then: it takes back no fault said today."""
 _OBJECT = re.compile(r"\s+(?:it|them)\b")
@@ -1030,7 +1030,7 @@ class _Reader:
         ]
         tasks, cues = _restarted(t, _unsaid(t, tasks)), _unsaid(t, cues)
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
-        robots = [r for r in robots if not t.startswith(":", r.end)]  # "Cargo: we got two ..."
+        robots = [r for r in robots if not self._heading(r, robots, cues)]
         if any(c.kind in _WORK_KINDS for c in cues) and not any(
             c.kind in _ROBOT_KINDS for c in cues
         ):
@@ -1047,6 +1047,17 @@ class _Reader:
     def _per_item(self, cue: Cue) -> bool:
         """ "20 holes, each takes 2 minutes", "3 min per window": not the task's length."""
         return _FAMILY.get(cue.kind) == "duration" and per_item(self.text, cue.start, cue.end)
+
+    def _heading(self, r: RobotMention, robots: list[RobotMention], cues: list[Cue]) -> bool:
+        """A robot before a colon heads what follows ("Cargo: we got two ..."): it is not the
+        robot changed, unless the line only says its state ("Inspection bot: sensor faulty")."""
+        if not self.text.startswith(":", r.end):
+            return False
+        state = {Kind.ROBOT_DOWN, Kind.ROBOT_BACK}
+        if any(o.start > r.end for o in robots) or any(c.kind in _WORK_KINDS for c in cues):
+            return True
+        near = [c for c in cues if c.kind in state and r.end < c.start < r.end + 40]
+        return not any("(" not in self.text[r.end : c.start] for c in near)
 
     def _robots_as_tasks(
         self, robots: list[RobotMention], tasks: list[TaskMention]
@@ -1528,7 +1539,7 @@ class _Reader:
             n = count.n
         if part := _PART_OF.search(self.text, 0, mention.start):  # "one of the two sprayers"
             n = int(parse_number(part.group("n")) or 1)
-        if cue.guessed and cue.value:  # "two fewer sprayers": the count is the cue's
+        if (cue.guessed or cue.kind is Kind.ROBOT_ADDED) and cue.value:  # "two fewer", "+2"
             n = int(cue.value)
         if n is None and (count is None or count.every) and cue.kind is not Kind.ROBOT_ADDED:
             n = self.project.count(rt) if cue.kind is Kind.ROBOT_DOWN else None
@@ -1643,6 +1654,7 @@ class _Reader:
 
     def result(self, backend: str) -> Interpretation:
         items = _once(self.out, self._recaps(), quoted_spans(self.original))
+        items = _named_once(items, self.text)
         if says_unsure(self.text):  # "... no idea which delivery they mean": asked back
             items = [self._unsure(d) for d in items]
         items = _unordered(items, [self._repaired.span(c.start, c.end) for c in self._clauses])
@@ -1717,6 +1729,22 @@ def _once(
                     )
                 )
             ]
+        out.append(item)
+    return out
+
+
+def _named_once(items: list[Draft | Clarification], text: str) -> list[Draft | Clarification]:
+    """A robot named by its id and said down twice ("08:10 R2-1 hydraulic leak ... R2-1 out
+    for rest of day") is one robot down once: one machine cannot fail twice over."""
+    seen: set[str] = set()
+    out: list[Draft | Clarification] = []
+    for item in items:
+        if isinstance(item, Draft) and isinstance(item.change, RobotDown | RobotUp):
+            rid = item.change.robot
+            key = f"{type(item.change).__name__}:{rid}"
+            if key in seen and re.search(rf"(?<![\w-]){re.escape(rid.lower())}(?![\w-])", text):
+                continue
+            seen.add(key)
         out.append(item)
     return out
 

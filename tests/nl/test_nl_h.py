@@ -1,0 +1,79 @@
+"""Classes of message the h corpus showed the rules missing, in phrasings of our own.
+
+A robot sent off for repair, returned to the depot or out of use goes; one lent to us comes,
+and a log's "+1" on a robot is one more of it. A maintenance said done ("battery swap done")
+is no fault. A robot named before a colon with only its state after it ("Camera bot: lens
+cracked") is that robot; a robot named by its id and said down twice in a log is down once.
+A robot the writer asks about ("let me know when it might be back") stays down. None of
+these texts is in the corpora: they test the class, not the corpus message it came from.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from nl_catalogues import case_study
+
+from sitetwin.bench.narratives.messages import paper_keys
+from sitetwin.changes import Change, RobotCount, RobotDown
+from sitetwin.nl import interpret
+
+
+def _keys(changes: list[Change]) -> Counter[object]:
+    return Counter(paper_keys(changes, case_study()))
+
+
+ROBOTS: list[tuple[str, list[Change]]] = [
+    ("the second cargo robot got sent off for repairs", [RobotCount(robot_type="R1", delta=-1)]),
+    (
+        "one of the heavy precise arms was returned to the yard this morning",
+        [RobotCount(robot_type="R2", delta=-1)],
+    ),
+    ("sprayer is out of use until the pump arrives", [RobotDown(robot="R6-1")]),
+    (
+        "the Eastgate crew is lending us a spare sprayer for two days",
+        [RobotCount(robot_type="R6", delta=1)],
+    ),
+    ("- cargo bots +1 (hired)", [RobotCount(robot_type="R1", delta=1)]),
+    ("Camera bot: lens cracked, not usable", [RobotDown(robot="R7-1")]),
+    ("Sprayer: nozzle faulty", [RobotDown(robot="R6-1")]),
+    (
+        "09:40 R3-1 vacuum pump failed\n11:00 R3-1 still out, waiting on parts",
+        [RobotDown(robot="R3-1")],
+    ),
+    (
+        "the sprayer died at lunch. can you tell me when it might be back?",
+        [RobotDown(robot="R6-1")],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), ROBOTS)
+def test_a_robot_going_or_coming(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+AS_PLANNED: list[str] = [
+    "camera bot battery swap done, all good",
+    "sprayer service completed this morning",
+    "R1-2 tyre replacement finished",
+    # a lift named before the robot's state: the robot heads a line that says a length
+    "- Window move by cargo robot: now 30 mins (lift out of service)",
+]
+
+
+@pytest.mark.parametrize("text", AS_PLANNED[:3])
+def test_a_maintenance_done_is_no_fault(text: str) -> None:
+    result = interpret(text, case_study())
+    assert not any(isinstance(c, RobotDown | RobotCount) for c in result.change_list), (
+        result.change_list
+    )
+
+
+def test_a_robot_heading_a_length_is_not_down() -> None:
+    result = interpret(AS_PLANNED[3], case_study())
+    assert not any(isinstance(c, RobotDown | RobotCount) for c in result.change_list), (
+        result.change_list
+    )
