@@ -4,7 +4,10 @@ A robot sent off for repair, returned to the depot or out of use goes; one lent 
 and a log's "+1" on a robot is one more of it. A maintenance said done ("battery swap done")
 is no fault. A robot named before a colon with only its state after it ("Camera bot: lens
 cracked") is that robot; a robot named by its id and said down twice in a log is down once.
-A robot the writer asks about ("let me know when it might be back") stays down. None of
+A robot the writer asks about ("let me know when it might be back") stays down. An order
+lifted as "can go ahead without / in parallel with", "no longer has to be done before",
+"whether or not"; minutes' proposals turned down ("- not approved", "declined") are no
+change, while what the same line says after the refusal still counts. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -16,7 +19,14 @@ import pytest
 from nl_catalogues import case_study
 
 from sitetwin.bench.narratives.messages import paper_keys
-from sitetwin.changes import Change, RobotCount, RobotDown
+from sitetwin.changes import (
+    AddConflict,
+    Change,
+    RemoveDependency,
+    RobotCount,
+    RobotDown,
+    ShiftStart,
+)
 from sitetwin.nl import interpret
 
 
@@ -77,3 +87,51 @@ def test_a_robot_heading_a_length_is_not_down() -> None:
     assert not any(isinstance(c, RobotDown | RobotCount) for c in result.change_list), (
         result.change_list
     )
+
+
+LIFTED: list[tuple[str, list[Change]]] = [
+    (
+        "conduit install can go ahead without the conduit move being done, the lads carried it up",
+        [RemoveDependency(task="T1", successor="T7")],
+    ),
+    (
+        "framing no longer has to be done before the duct install",
+        [RemoveDependency(task="T10", successor="T11")],
+    ),
+    (
+        "ok for the duct install to start regardless of whether the duct framing is finished",
+        [RemoveDependency(task="T10", successor="T11")],
+    ),
+    (
+        "Wiring can run alongside the conduit install now",
+        [RemoveDependency(task="T7", successor="T12")],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), LIFTED)
+def test_an_order_lifted(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+DECIDED: list[tuple[str, list[Change]]] = [
+    ("Item 3: proposal to make painting 2 hours - not approved, stays at 1h.", []),
+    ("3.2 Request from the sparks to push wiring back an hour - turned down by the PM.", []),
+    ("4. Extra sprayer for next week - declined, budget.", []),
+    (
+        "5. Clash rule between drilling and painting - rejected.\n6. Drilling 1 hr later.",
+        [ShiftStart(task="T6", hours=1)],
+    ),
+    (
+        "the frames were rejected by QA, so the window frame install is 1h late",
+        [ShiftStart(task="T8", hours=1)],
+    ),
+    ("drilling and inspection can't overlap - agreed.", [AddConflict(tasks=("T6", "T14"))]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), DECIDED)
+def test_only_what_the_meeting_agreed(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

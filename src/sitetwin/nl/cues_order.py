@@ -112,9 +112,28 @@ ORDER_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:can|may|could|(?:is|are)\s+(?:now\s+)?(?:free|allowed|able|cleared)\s+to)\s+"
             r"(?:now\s+|also\s+)?(?:start|begin|go\s+ahead|proceed|run"
-            r"|be\s+done|happen|take\s+place)\s+(?:before|without\s+waiting\s+for"
-            r"|independently\s+of|regardless\s+of|ahead\s+of)\b"
+            r"|be\s+done|happen|take\s+place|go\s+in)\s+(?:before|without(?:\s+waiting\s+for)?"
+            r"|independently\s+of|regardless\s+of|ahead\s+of|whether\s+or\s+not"
+            r"|(?:in\s+parallel|alongside|at\s+the\s+same\s+time)\s+(?:with|as)?)\b"
         ),
+    ),
+    # "happy for the duct to go in whether or not the duct has been moved"
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:go\s+in|go\s+ahead|start|begin|proceed|run|happen|be\s+done)\s+"
+            r"(?:whether\s+or\s+not|regardless\s+of\s+whether)\b"
+        ),
+    ),
+    # "the drilling no longer needs to be finished before the conduit installation"
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:no\s+longer|doesn't|does\s+not|don't|do\s+not|needn't|need\s+not|won't)\s+"
+            r"(?:(?:needs?|has|have)\s+to\s+)?(?:be\s+)?(?:finished|done|complete|completed|over"
+            r"|ready)\s+(?:before|ahead\s+of|prior\s+to)\b"
+        ),
+        pred_first=True,
     ),
     Spec(
         Kind.DEP_REMOVE,

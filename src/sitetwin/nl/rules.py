@@ -69,7 +69,8 @@ _HEDGE = re.compile(
     r"|i\s+guess|apparently|could)\b"
 )
 _HYPOTHETICAL = re.compile(
-    r"\b(?:if|unless|suppose|supposing|assuming|in\s+case|what\s+if|whether|imagine"
+    r"\b(?:if|unless|suppose|supposing|assuming|in\s+case|what\s+if|(?<!regardless\sof\s)whether(?!\s+or\s+not)"
+    r"|imagine"
     r"|hypothetically|would\s+it|in\s+(?:that|which)\s+case|if\s+so)\b"
 )
 _INTERROGATIVE = re.compile(
@@ -84,6 +85,12 @@ _CALLED_OFF = re.compile(
     r"(?!\s+(?:together|at\s+the\s+same\s+time|simultaneously|in\s+parallel|alongside|while|during))"
 )
 """A plan said to be dropped: "the extra sprayer we talked about is not happening"."""
+_REJECTED = re.compile(
+    r"\b(?:not\s+(?:agreed|approved|accepted|adopted)|rejected|declined|turned\s+down|vetoed"
+    r"|(?:agreed|decided)\s+(?:that\s+)?(?:it\s+is|it's|this\s+is)\s+(?:not\s+needed|unnecessary))\b"
+)
+"""A proposal the meeting turned down ("Proposal to add a clash ... - NOT agreed"): what its
+sentence says before this is not a change."""
 _POLITE_IF = re.compile(
     r"\bif\s+(?:poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
     r"|convenient|at\s+all\s+possible)\b"
@@ -537,6 +544,7 @@ class _Reader:
         still = {c.sentence for c in clauses if _STILL_UP.search(c.text)}
         unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
         views = [self._view(c, c.sentence in asking) for c in clauses]
+        views = self._unrejected(views)
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
         said: set[tuple[str, ...]] = set()
@@ -574,6 +582,17 @@ class _Reader:
             last = self._last or last
             history.extend(view.tasks)
             named.extend(_named(view))
+
+    def _unrejected(self, views: list[_ClauseView]) -> list[_ClauseView]:
+        """Clauses of a sentence before the word that turns its proposal down are skipped."""
+        ends: dict[int, int] = {}
+        for v in views:
+            if m := _REJECTED.search(self.text, v.clause.start, v.clause.end):
+                ends.setdefault(v.clause.sentence, m.end())
+        return [
+            replace(v, skipped=True) if v.clause.start < ends.get(v.clause.sentence, -1) else v
+            for v in views
+        ]
 
     def _verb_of_pronoun(self, view: _ClauseView) -> bool:
         """The clause has a task verb with "it" / "them" for its object ("moving them")."""
