@@ -7,7 +7,10 @@ cracked") is that robot; a robot named by its id and said down twice in a log is
 A robot the writer asks about ("let me know when it might be back") stays down. An order
 lifted as "can go ahead without / in parallel with", "no longer has to be done before",
 "whether or not"; minutes' proposals turned down ("- not approved", "declined") are no
-change, while what the same line says after the refusal still counts. None of
+change, while what the same line says after the refusal still counts. A set said between a
+thing and its verb ("the 2nd frame set install", "Frames set 1: install 50 min", "the
+fitting on the first set of windows") is that copy's work; a shift note's "06:30 start"
+says when hour 0 is. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -25,6 +28,9 @@ from sitetwin.changes import (
     RemoveDependency,
     RobotCount,
     RobotDown,
+    SetDeadline,
+    SetDuration,
+    SetEarliestStart,
     ShiftStart,
 )
 from sitetwin.nl import interpret
@@ -135,3 +141,28 @@ DECIDED: list[tuple[str, list[Change]]] = [
 def test_only_what_the_meeting_agreed(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+SETS_AND_CLOCKS: list[tuple[str, list[Change]]] = [
+    ("the 2nd frame set install will take 90 min", [SetDuration(task="T8.2", hours=1.5)]),
+    ("Frames set 1: install 50 min", [SetDuration(task="T8", hours=50 / 60)]),
+    (
+        "the fitting on the first set of windows must be done by hour 4",
+        [SetDeadline(task="T9", hours=4)],
+    ),
+    (
+        "Day shift: 06:30 start\n- painting not before 08:00\n- wiring done by 11:30",
+        [SetEarliestStart(task="T13", hours=1.5), SetDeadline(task="T12", hours=5)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SETS_AND_CLOCKS)
+def test_a_set_or_a_shift_start_said_in_a_note(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+def test_a_task_start_is_not_the_shift_start() -> None:
+    result = interpret("painting: 10:00 start", case_study())
+    assert not any(isinstance(c, SetEarliestStart | SetDeadline) for c in result.change_list)

@@ -29,7 +29,11 @@ _BASE = re.compile(
     r"(?:(?:the|our|plan|planner's)\s+)?hour\s+(?:0|zero)\b"
     rf"|\b(?:shift|we|day|work|plan|crew|site)\s+(?:starts?|started|begins?|began|kicks?\s+off"
     rf"|kicked\s+off|opens?|opened)\s+(?:at\s+)?(?P<c>{_CLOCK})(?![\w:])"
+    rf"|(?:^|\n|\b(?:shift|shifts|day|site|work)(?:\s+(?:pattern|times?|hours))?\s*[:=-])[\s*-]*"
+    rf"(?P<d>{_CLOCK})\s+(?:start|kick-?off)\b(?!\s+(?:of|for)\b)"
 )
+"""When hour 0 is: "hour 0 = 8am", "07:00, that's hour 0", "shift starts at 7", and a log's
+or shift note's "Shift pattern: 07:00 start" (a line that opens with the time)."""
 _AT_TIME = re.compile(
     rf"\b(?:by|before|until|till|til|at|from|after|no\s+later\s+than|not\s+before)\s+"
     rf"(?P<t>{_CLOCK})(?![\w:])(?!\s+(?:of|more|extra|hours?|minutes?|mins?|h)\b)"
@@ -85,7 +89,7 @@ def _clocks(text: str) -> list[tuple[int, int, str]]:
     base = _BASE.search(text)
     if base is None:
         return []
-    group = next(g for g in ("a", "b", "c") if base.group(g) is not None)
+    group = next(g for g in ("a", "b", "c", "d") if base.group(g) is not None)
     start = _hours(base.group(group))
     if start is None:
         return []

@@ -48,12 +48,23 @@ _NAMED_AS_WORK = re.compile(r"\s+(?:task|job|work|activity|step|thing)s?\b")
 _SETS = r"(?:sets?|series|lots?|batch(?:es)?)"
 """Words for a set of copies: "set", and "series", "lot", "batch" as others write it."""
 _SET = re.compile(
-    rf"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:\w+[\s-]+)?{_SETS}\b"
+    rf"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:(?P<w>\w+)[\s-]+)?{_SETS}\b"
     rf"|{_SETS}\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
     rf"|(?P<all>both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?(?:sets|series|lots|batches)\b)"
 )
 """A set of copies ("the second window set", "set 2", "both sets", "the second series"):
 not a task word."""
+
+_NEXT_WORD = re.compile(r"[\s:,-]+([a-z]+)")
+
+_SET_GAP = re.compile(
+    rf"\s+{_SETS}(?:\s+(?:no\.?\s*|number\s+|#)?(?:\d+|one|two|three))?\s*[:,-]?\s+"
+    rf"|\s+(?:on|of|for|in)\s+(?:the\s+)?(?:first|second|third|last|1st|2nd|3rd|other)\s+"
+    rf"{_SETS}\s+of\s+(?:the\s+)?"
+)
+"""A set said between a thing and its verb ("2nd window set install", "Windows set 2:
+install") or between the verb and the thing ("the installation on the second set of
+windows"): the two are one task."""
 
 
 def _predicate(chunk: list[Word]) -> bool:
@@ -72,7 +83,7 @@ class TaskLinks(LinkIndex):
         found: list[TaskMention] = []
         taken: list[tuple[int, int]] = [
             *masked,
-            *(m.span() for m in _SET.finditer(text, start, end)),
+            *self._set_spans(text, start, end),
         ]
         for tid, pattern in self._task_ids:
             for m in pattern.finditer(text, start, end):
@@ -80,7 +91,7 @@ class TaskLinks(LinkIndex):
                     continue
                 taken.append((m.start(), m.end()))
                 found.append(TaskMention(m.start(), m.end(), (tid,), (tid,), 1.0))
-        sets = [m.span() for m in _SET.finditer(text, start, end)]
+        sets = self._set_spans(text, start, end)
         for chunk in self._chunks(text, start, end, taken, sets):
             mention = self._link_chunk(text, start, chunk)
             if mention is not None and mention.ambiguous and _predicate(chunk):
@@ -91,6 +102,19 @@ class TaskLinks(LinkIndex):
                 found.append(mention)
         found.sort(key=lambda m: m.start)
         return self._settle(self._join(text, start, found))
+
+    def _set_spans(self, text: str, start: int, end: int) -> list[tuple[int, int]]:
+        """Where sets are said; a thing inside one stays a word when a verb of work follows
+        ("the 2nd *window* set install"), not when the set only says which copy ("the frame
+        installation for the second window set")."""
+        out: list[tuple[int, int]] = []
+        for m in _SET.finditer(text, start, end):
+            nxt = _NEXT_WORD.match(text, m.end(), end)
+            if m.group("w") is None or nxt is None or canon(nxt.group(1)) not in self.verb_canons:
+                out.append(m.span())
+            else:
+                out += [(m.start(), m.start("w")), (m.end("w"), m.end())]
+        return out
 
     def _chunks(
         self,
@@ -336,7 +360,11 @@ class TaskLinks(LinkIndex):
                 and (m.ambiguous or verb)
                 and prev.words
                 and m.words
-                and (_AUXILIARIES.fullmatch(text[prev.end : m.start]) or verb)
+                and (
+                    _AUXILIARIES.fullmatch(text[prev.end : m.start])
+                    or verb
+                    or _SET_GAP.fullmatch(text, prev.end, m.start)
+                )
             ):
                 decision = self._decide(set(prev.words | m.words), set(), "primary")
                 if decision is not None and len(decision[0]) == 1:
