@@ -10,7 +10,9 @@ lifted as "can go ahead without / in parallel with", "no longer has to be done b
 change, while what the same line says after the refusal still counts. A set said between a
 thing and its verb ("the 2nd frame set install", "Frames set 1: install 50 min", "the
 fitting on the first set of windows") is that copy's work; a shift note's "06:30 start"
-says when hour 0 is. None of
+says when hour 0 is. A client's "would it be possible to ..." asks for the change; "by hour 6
+or painting won't happen" is a deadline, not a plan called off; "the deadline ... is no
+longer needed" lifts it and "can go back to the original two hours" is a length. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -32,6 +34,7 @@ from sitetwin.changes import (
     SetDuration,
     SetEarliestStart,
     ShiftStart,
+    apply,
 )
 from sitetwin.nl import interpret
 
@@ -166,3 +169,38 @@ def test_a_set_or_a_shift_start_said_in_a_note(text: str, expected: list[Change]
 def test_a_task_start_is_not_the_shift_start() -> None:
     result = interpret("painting: 10:00 start", case_study())
     assert not any(isinstance(c, SetEarliestStart | SetDeadline) for c in result.change_list)
+
+
+REQUESTS: list[tuple[str, list[Change]]] = [
+    (
+        "Would it be possible to push the painting back by half an hour? Many thanks",
+        [ShiftStart(task="T13", hours=0.5)],
+    ),
+    (
+        "the conduit install has to be done by hour 4 or the sparks can't start wiring",
+        [SetDeadline(task="T7", hours=4)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), REQUESTS)
+def test_a_request_said_politely_or_with_its_stakes(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+def test_would_it_matter_still_supposes() -> None:
+    result = interpret("would it matter if painting took 2h?", case_study())
+    assert result.change_list == []
+
+
+def test_a_deadline_no_longer_needed_is_lifted() -> None:
+    project = apply(case_study(), [SetDeadline(task="T14", hours=3)])
+    result = interpret("the inspection deadline is no longer needed, the visit is off", project)
+    assert result.change_list == [SetDeadline(task="T14", hours=None)], result.questions
+
+
+def test_back_to_the_original_length() -> None:
+    project = apply(case_study(), [SetDuration(task="T12", hours=3)])
+    result = interpret("the wiring can go back to the original two hours", project)
+    assert result.change_list == [SetDuration(task="T12", hours=2)], result.questions

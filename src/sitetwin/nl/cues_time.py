@@ -65,6 +65,14 @@ TIME_SPECS: tuple[Spec, ...] = (
     ),
     # "the delivery now runs to two hours"
     Spec(D, pattern(r"\b(?:runs?|running|goes|going)\s+to\s+§H(?P<v>§D)(?!\s+(?:late|behind))")),
+    # "the wiring can go back to the original two hours"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:go|goes|going|went)\s+back\s+to\s+(?:the\s+|its\s+)?"
+            r"(?:original|planned|usual|normal|old|previous|scheduled)\s+(?P<v>§D)"
+        ),
+    ),
     # "wiring 2h -> 3h", "drilling 1h (was 30 min)"
     Spec(D, pattern(r"(?:§D|§N)\s*(?:->|=>|\u2192)\s*(?P<v>§D)")),
     Spec(
@@ -353,7 +361,9 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"(?:lifted|removed|dropped|cancel+ed|waived|gone|scrapped)"
             r"|(?:has|have)\s+no\s+deadline|without\s+(?:a\s+)?deadline"
             r"|no\s+(?:more\s+|longer\s+a\s+)?deadline(?=[^;.]{0,50}?\b(?:any\s*more|now|longer)\b)"
-            r"|(?:lift|remove|drop|cancel|scrap|waive)\s+the\s+deadline)\b"
+            r"|(?:lift|remove|drop|cancel|scrap|waive)\s+the\s+deadline"
+            r"|deadline\b[^;.]{0,40}?\b(?:is|are)\s+no\s+longer\s+(?:needed|required|necessary"
+            r"|relevant|applicable|in\s+force))\b"
         ),
     ),
     Spec(Kind.CLOCK, pattern(r"\b(?:by|before|no\s+later\s+than|until|till|at|from)\s+(?P<v>§C)")),

@@ -71,7 +71,7 @@ _HEDGE = re.compile(
 _HYPOTHETICAL = re.compile(
     r"\b(?:if|unless|suppose|supposing|assuming|in\s+case|what\s+if|(?<!regardless\sof\s)whether(?!\s+or\s+not)"
     r"|imagine"
-    r"|hypothetically|would\s+it|in\s+(?:that|which)\s+case|if\s+so)\b"
+    r"|hypothetically|would\s+it(?!\s+be\s+possible\s+to)|in\s+(?:that|which)\s+case|if\s+so)\b"
 )
 _INTERROGATIVE = re.compile(
     r"^(?:can|could|will|would|shall|should|is|are|was|were|do|does|did|has|have|had|what|when"
@@ -85,6 +85,9 @@ _CALLED_OFF = re.compile(
     r"(?!\s+(?:together|at\s+the\s+same\s+time|simultaneously|in\s+parallel|alongside|while|during))"
 )
 """A plan said to be dropped: "the extra sprayer we talked about is not happening"."""
+_OR_ELSE = re.compile(r"\b(?:or|otherwise|else)\s+(?:[\w']+\s+){0,4}$")
+"""What follows if a demand is not met ("by hour 6 or painting won't happen"): no plan
+called off."""
 _REJECTED = re.compile(
     r"\b(?:not\s+(?:agreed|approved|accepted|adopted)|rejected|declined|turned\s+down|vetoed"
     r"|(?:agreed|decided)\s+(?:that\s+)?(?:it\s+is|it's|this\s+is)\s+(?:not\s+needed|unnecessary))\b"
@@ -97,7 +100,8 @@ _POLITE_IF = re.compile(
 )
 """A polite "if" that supposes nothing: "move the inspection earlier if poss"."""
 _POLITE = re.compile(
-    r"\b(?:(?:can|could|would|will)\s+(?:you|someone|somebody|anyone|anybody)|please|pls|plz)\b"
+    r"\b(?:(?:can|could|would|will)\s+(?:you|someone|somebody|anyone|anybody)|please|pls|plz"
+    r"|(?:would|will|is)\s+it\s+be\s+possible\s+to|is\s+it\s+possible\s+to)\b"
 )
 _REQUEST_IF = re.compile(
     r"\b(?:appreciate(?:d)?(?:\s+it)?|grateful|thankful|obliged|pleased|glad|happy|helpful)"
@@ -1060,7 +1064,8 @@ class _Reader:
         supposed = not request and bool(_HYPOTHETICAL.search(_POLITE_IF.sub(" ", body)))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
-        skipped = skipped or bool(_CALLED_OFF.search(body))
+        off = _CALLED_OFF.search(body)
+        skipped = skipped or bool(off and not _OR_ELSE.search(body, 0, off.start()))
         return _ClauseView(clause, tasks, robots, cues, skipped)
 
     def _per_item(self, cue: Cue) -> bool:
