@@ -12,7 +12,9 @@ thing and its verb ("the 2nd frame set install", "Frames set 1: install 50 min",
 fitting on the first set of windows") is that copy's work; a shift note's "06:30 start"
 says when hour 0 is. A client's "would it be possible to ..." asks for the change; "by hour 6
 or painting won't happen" is a deadline, not a plan called off; "the deadline ... is no
-longer needed" lifts it and "can go back to the original two hours" is a length. None of
+longer needed" lifts it and "can go back to the original two hours" is a length. A client
+"asking for" or who "would like" an order demands it; "..., and the second set by hour 6"
+is the change before, for that set. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -26,6 +28,7 @@ from nl_catalogues import case_study
 from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
+    AddDependency,
     Change,
     RemoveDependency,
     RobotCount,
@@ -204,3 +207,30 @@ def test_back_to_the_original_length() -> None:
     project = apply(case_study(), [SetDuration(task="T12", hours=3)])
     result = interpret("the wiring can go back to the original two hours", project)
     assert result.change_list == [SetDuration(task="T12", hours=2)], result.questions
+
+
+ASKED_FOR_AND_SETS: list[tuple[str, list[Change]]] = [
+    (
+        "the owner would like the first set of frames installed only after the drilling is done",
+        [AddDependency(task="T6", successor="T8")],
+    ),
+    (
+        "site manager is asking for the drilling to be done before the painting and before "
+        "the inspection",
+        [AddDependency(task="T6", successor="T13"), AddDependency(task="T6", successor="T14")],
+    ),
+    (
+        "the window frame install for set 1 takes 50 min, and set 2 70 min",
+        [SetDuration(task="T8", hours=50 / 60), SetDuration(task="T8.2", hours=70 / 60)],
+    ),
+    (
+        "the first set of windows must be in by hour 3, and the painting by hour 6.",
+        [SetDeadline(task="T9", hours=3), SetDeadline(task="T13", hours=6)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), ASKED_FOR_AND_SETS)
+def test_asked_for_and_the_other_set(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

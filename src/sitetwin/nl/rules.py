@@ -41,6 +41,7 @@ from sitetwin.nl.numbers import (
     DURATION,
     NUMBER,
     TIME_OR_DURATION,
+    TIMEPOINT,
     Count,
     compiled,
     parse_count,
@@ -85,6 +86,10 @@ _CALLED_OFF = re.compile(
     r"(?!\s+(?:together|at\s+the\s+same\s+time|simultaneously|in\s+parallel|alongside|while|during))"
 )
 """A plan said to be dropped: "the extra sprayer we talked about is not happening"."""
+_BARE_SET = re.compile(
+    r"\b(?:the\s+)?(?:first|second|third|last|other|1st|2nd|3rd)\s+(?:sets?|series|lot|batch)\b"
+    r"|\bset\s+(?:no\.?\s*|#)?(?:[1-9]|one|two|three)\b"
+)
 _OR_ELSE = re.compile(r"\b(?:or|otherwise|else)\s+(?:[\w']+\s+){0,4}$")
 """What follows if a demand is not met ("by hour 6 or painting won't happen"): no plan
 called off."""
@@ -111,7 +116,7 @@ _REQUEST_IF = re.compile(
 _DIRECTIVE = re.compile(
     r"\b(?:must|should|has\s+to|have\s+to|had\s+to|needs?\s+to|need|needs|required|requires?"
     r"|request(?:ed|s)?|appreciated?|grateful|kindly|wants?|wanted|insists?|insisted|ensure|make\s+sure|only|first|please|pls|plz"
-    r"|let's|let\s+us|schedule|prefer(?:s|red)?|asked|asks|is\s+to|are\s+to|ought\s+to|shall"
+    r"|let's|let\s+us|schedule|prefer(?:s|red)?|asked|asks|asking|would\s+like|is\s+to|are\s+to|ought\s+to|shall"
     r"|demands?|demanded|mandatory|necessary|can't|cannot|can\s+not|mustn't|shouldn't|keep)\b"
 )
 _IMPERATIVE = re.compile(
@@ -598,6 +603,42 @@ class _Reader:
             for v in views
         ]
 
+    def _set_again(
+        self,
+        views: list[_ClauseView],
+        i: int,
+        history: list[TaskMention],
+        last: tuple[Cue, float],
+    ) -> bool:
+        """ "The first set of windows must be in by hour 3, and the second set by hour 6": a
+        set said alone with a new amount is the change before, for that copy of its task."""
+        view, cue = views[i], last[0]
+        c = view.clause
+        if view.tasks or view.robots or not history or not i:
+            return False
+        if views[i - 1].clause.sentence != c.sentence or len(history[-1].targets) != 1:
+            return False
+        m = _BARE_SET.search(self.text, c.start, c.end)
+        if m is None:
+            return False
+        copy = self.linker.set_copy(self.text, c.start, history[-1].targets[0], m.start())
+        if copy is None or copy == history[-1].targets[0]:
+            return False
+        value: float | None = None
+        if cue.kind in (Kind.DEADLINE, Kind.EARLIEST):
+            if t := compiled(TIMEPOINT).search(self.text, m.end(), c.end):
+                value = parse_timepoint(t.group())
+        elif cue.kind in (Kind.DURATION, Kind.SHIFT) and (
+            d := compiled(DURATION).search(self.text, m.end(), c.end)
+        ):
+            parsed = parse_duration(d.group())
+            value = None if parsed is None else parsed.hours
+        if value is None:
+            return False
+        said = replace(cue, start=m.start(), end=c.end, value=value)
+        self._subject_change(said, copy, (c.start, c.end), last[1] * CARRIED)
+        return True
+
     def _verb_of_pronoun(self, view: _ClauseView) -> bool:
         """The clause has a task verb with "it" / "them" for its object ("moving them")."""
         return any(
@@ -701,6 +742,8 @@ class _Reader:
         own = _ON_TIME.search(c.text)  # "duct mats on time too" says its own state
         if not view.cues and last is not None and not own and self._ellipsis(views, i):
             self._again(last[0], view, last[1] * CARRIED)
+        elif not view.cues and last is not None and self._set_again(views, i, history, last):
+            pass  # "the first set by hour 3, and the second set by hour 6"
         elif not view.cues and i and (pair := self._pair_again(views, i)):
             self._pairs(pair, view, None, c.start, c.end, BASE_CONFIDENCE * CARRIED)
         elif not view.cues and view.robots and not view.tasks and self._listed(views, i):
