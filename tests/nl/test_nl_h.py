@@ -14,7 +14,9 @@ says when hour 0 is. A client's "would it be possible to ..." asks for the chang
 or painting won't happen" is a deadline, not a plan called off; "the deadline ... is no
 longer needed" lifts it and "can go back to the original two hours" is a length. A client
 "asking for" or who "would like" an order demands it; "..., and the second set by hour 6"
-is the change before, for that set. None of
+is the change before, for that set. In a chat, a line that only agrees on an amount ("ok 1 hr
+then", "1.5 max") is what the thread settles on, for the last length or delay said or the
+one last asked about. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -232,5 +234,27 @@ ASKED_FOR_AND_SETS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ASKED_FOR_AND_SETS)
 def test_asked_for_and_the_other_set(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+CHATS: list[tuple[str, list[Change]]] = [
+    (
+        "Ana: drilling will take 45 min today\nJoe: 45? I'd say an hour\nAna: ok 1 hr then",
+        [SetDuration(task="T6", hours=1)],
+    ),
+    (
+        "Ravi (site eng): can we push painting 2 hrs?\nLee (PM): 2 is a lot. 1.5 max\n"
+        "Ravi (site eng): fine 1.5 then",
+        [ShiftStart(task="T13", hours=1.5)],
+    ),
+    ("Ravi: can we push painting 2 hrs?\nLee: no, not today", []),
+    # not a chat: a bare "2 hours then" after a statement is no settled amount
+    ("the painting is 1h late. 2 hours then", [ShiftStart(task="T13", hours=1)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), CHATS)
+def test_the_amount_a_chat_settles_on(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -90,6 +90,18 @@ _BARE_SET = re.compile(
     r"\b(?:the\s+)?(?:first|second|third|last|other|1st|2nd|3rd)\s+(?:sets?|series|lot|batch)\b"
     r"|\bset\s+(?:no\.?\s*|#)?(?:[1-9]|one|two|three)\b"
 )
+_PUSH = re.compile(r"\b(?:push|pushed|delay|delayed|move\s+back|shift|later|late|slip)\b")
+_SPEAKER = re.compile(r"(?m)^[A-Za-z][\w .&-]{0,24}(?:\([\w .&-]{1,20}\))?:\s")
+"""A chat line's speaker ("Mike (PM): ", "Kev (Sparks): ")."""
+_AGREED = re.compile(
+    r"\s*(?:[a-z][\w .&-]{0,24}(?:\([\w .&-]{1,20}\))?:\s*)?"
+    r"(?:(?:ok(?:ay)?|yes|yeah|yep|fine|right|agreed|so|sure|go\s+with)[\s,!.]+)*"
+    r"(?P<n>\d+(?:\.\d+)?)\s*(?P<u>h\b|hrs?\b|hours?\b|mins?\b|minutes?\b)?"
+    r"(?:[\s,!.]*(?:then|it\s+is|you're\s+right|youre\s+right|max|tops|agreed|ok|fine|it\s+is"
+    r"|go|do\s+it))+[\s,!.]*"
+)
+"""An amount agreed on in a chat: "1.5 you're right", "ok 1hr then" (an agreeing word
+needed: a bare "1 hr" may be anything)."""
 _OR_ELSE = re.compile(r"\b(?:or|otherwise|else)\s+(?:[\w']+\s+){0,4}$")
 """What follows if a demand is not met ("by hour 6 or painting won't happen"): no plan
 called off."""
@@ -494,6 +506,9 @@ class _Reader:
     _last: tuple[Cue, float] | None = None
     _robot_cue: tuple[Cue, float] | None = None
     """The last robot cue read, for a robot listed after it ("..., and one R4")."""
+    _asked: _ClauseView | None = None
+    """The last question a chat put with an amount ("can we push wiring 2 hrs?"), for the
+    amount a later line settles on ("ok 1hr then")."""
     """The last subject cue the clause just read had, for an ellipsis after it."""
 
     def __post_init__(self) -> None:
@@ -561,6 +576,8 @@ class _Reader:
         robot_news = False  # a robot change read since a robot was last named
         for i, view in enumerate(views):
             if view.skipped:  # asks or supposes; still names what "it" may refer to next
+                if view.clause.question and view.tasks and view.cues:
+                    self._asked = view
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
@@ -763,6 +780,8 @@ class _Reader:
         elif self._restated_after(views, i, before):  # "I wrote glass +2h. ...: it's +30 min"
             self._correct_amount(c)
             self._correct(before)
+        elif len(self.out) == before and not (view.cues or view.tasks or view.robots):
+            self._settled(c)  # "Sarah: 1hr or 1.5?" ... "Mike (PM): 1.5 you're right"
 
     def _restated_after(self, views: list[_ClauseView], i: int, before: int) -> bool:
         """A bare amount ("it's +30 min") right after a clause that corrects or reports."""
@@ -973,6 +992,40 @@ class _Reader:
                 continue
             self.out[k] = Draft(new, d.span, d.confidence)
         return True
+
+    def _settled(self, clause: Clause) -> None:
+        """A chat line that only gives an amount and agrees ("1.5 you're right", "ok 1hr
+        then"): the amount the thread settles on for the last length or delay said, or
+        for the one last asked about ("can we push wiring 2 hrs?")."""
+        if len(_SPEAKER.findall(self.text)) < 2:
+            return
+        m = _AGREED.fullmatch(self.text, clause.start, clause.end)
+        if m is None:
+            return
+        n = parse_number(m.group("n"))
+        if n is None or n <= 0:
+            return
+        hours = n / 60 if (m.group("u") or "").startswith("m") else n
+        drafts = [d for d in self.out if isinstance(d, Draft)]
+        asked = self._asked
+        if asked is not None and not drafts:
+            self._asked = None
+            kinds = [q for q in asked.cues if q.kind in (Kind.SHIFT, Kind.DURATION)]
+            cue = min(kinds, key=lambda q: q.kind is not Kind.SHIFT, default=None)
+            tids = [t for mm in asked.tasks if not mm.ambiguous for t in mm.targets]
+            if cue is not None and _PUSH.search(asked.clause.text):  # "push wiring 2 hrs?"
+                cue = replace(cue, kind=Kind.SHIFT)
+            if cue is not None and len(tids) == 1:
+                span = (clause.start, clause.end)
+                value = -hours if (cue.value or 0) < 0 else hours
+                self._subject_change(replace(cue, value=value), tids[0], span, BASE_CONFIDENCE)
+            return
+        change = drafts[-1].change if drafts else None
+        if isinstance(change, SetDuration | ShiftStart):
+            new = change.model_copy(update={"hours": -hours if change.hours < 0 else hours})
+            if new == change:
+                return
+            self.emit(new, (clause.start, clause.end), drafts[-1].confidence * CARRIED)
 
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given ("no -
