@@ -16,7 +16,8 @@ longer needed" lifts it and "can go back to the original two hours" is a length.
 "asking for" or who "would like" an order demands it; "..., and the second set by hour 6"
 is the change before, for that set. In a chat, a line that only agrees on an amount ("ok 1 hr
 then", "1.5 max") is what the thread settles on, for the last length or delay said or the
-one last asked about. None of
+one last asked about. A task said to take longer, and the amount given in the next sentence
+without naming it ("Let's allow an extra half hour"), is that length. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -258,3 +259,24 @@ CHATS: list[tuple[str, list[Change]]] = [
 def test_the_amount_a_chat_settles_on(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+VAGUE_THEN_AMOUNT: list[tuple[str, list[Change]]] = [
+    (
+        "the client is fine with the drilling taking longer. Please allow an extra 20 minutes.",
+        [SetDuration(task="T6", hours=0.5 + 1 / 3)],
+    ),
+    ("please allow 3 hours for the wiring", [SetDuration(task="T12", hours=3)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), VAGUE_THEN_AMOUNT)
+def test_a_length_given_after_it_was_said_to_grow(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert result.questions == []
+
+
+def test_a_vague_length_with_no_amount_after_is_asked() -> None:
+    result = interpret("the drilling will take longer today. Crew is on it.", case_study())
+    assert result.change_list == [] and result.questions

@@ -65,6 +65,14 @@ TIME_SPECS: tuple[Spec, ...] = (
     ),
     # "the delivery now runs to two hours"
     Spec(D, pattern(r"\b(?:runs?|running|goes|going)\s+to\s+§H(?P<v>§D)(?!\s+(?:late|behind))")),
+    # "let's allow an extra half hour", "fine with allowing an hour and a half for that"
+    Spec(
+        D,
+        pattern(
+            r"\ballow(?:s|ing)?\s+(?:for\s+)?(?:an?\s+)?(?:extra\s+|additional\s+|another\s+)?"
+            r"§H(?P<v>§D)"
+        ),
+    ),
     # "the wiring can go back to the original two hours"
     Spec(
         D,

@@ -12,7 +12,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from itertools import combinations
-from typing import TypeVar
+from typing import TypeVar, cast
 
 from sitetwin.changes import (
     AddConflict,
@@ -90,6 +90,10 @@ _BARE_SET = re.compile(
     r"\b(?:the\s+)?(?:first|second|third|last|other|1st|2nd|3rd)\s+(?:sets?|series|lot|batch)\b"
     r"|\bset\s+(?:no\.?\s*|#)?(?:[1-9]|one|two|three)\b"
 )
+_VAGUE_ANSWERS = {
+    Kind.DURATION_VAGUE: frozenset({Kind.DURATION, Kind.DURATION_DELTA, Kind.DURATION_FACTOR}),
+    Kind.SHIFT_VAGUE: frozenset({Kind.SHIFT}),
+}
 _PUSH = re.compile(r"\b(?:push|pushed|delay|delayed|move\s+back|shift|later|late|slip)\b")
 _SPEAKER = re.compile(r"(?m)^[A-Za-z][\w .&-]{0,24}(?:\([\w .&-]{1,20}\))?:\s")
 """A chat line's speaker ("Mike (PM): ", "Kev (Sparks): ")."""
@@ -506,6 +510,10 @@ class _Reader:
     _last: tuple[Cue, float] | None = None
     _robot_cue: tuple[Cue, float] | None = None
     """The last robot cue read, for a robot listed after it ("..., and one R4")."""
+    _vague: tuple[Kind, str, Clarification] | None = None
+    """The last "how long / how late now?" asked of a task ("the painting will take longer"),
+    for the amount the next sentence gives without naming it ("Let's allow an extra half
+    hour")."""
     _asked: _ClauseView | None = None
     """The last question a chat put with an amount ("can we push wiring 2 hrs?"), for the
     amount a later line settles on ("ok 1hr then")."""
@@ -581,6 +589,8 @@ class _Reader:
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
+            if self._vague is not None and not (view.tasks or view.robots):
+                view = views[i] = self._amount_for_vague(view)
             ante = _antecedent(named, self._verb_canons, self.text)
             carried = False
             if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
@@ -992,6 +1002,21 @@ class _Reader:
                 continue
             self.out[k] = Draft(new, d.span, d.confidence)
         return True
+
+    def _amount_for_vague(self, view: _ClauseView) -> _ClauseView:
+        """ "The painting will take longer ... Let's allow an extra half hour": the amount a
+        clause naming no task gives answers the question asked of the task before."""
+        assert self._vague is not None
+        kind, tid, question = self._vague
+        fits = _VAGUE_ANSWERS[kind]
+        cues = [q for q in view.cues if q.kind in fits and q.value is not None]
+        if not cues:
+            return view
+        self._vague = None
+        self.out = [d for d in self.out if d is not question]
+        span = (view.clause.start, view.clause.end)
+        self._subject_change(cues[0], tid, span, BASE_CONFIDENCE * CARRIED)
+        return replace(view, cues=[q for q in view.cues if q not in cues])
 
     def _settled(self, clause: Clause) -> None:
         """A chat line that only gives an amount and agrees ("1.5 you're right", "ok 1hr
@@ -1416,8 +1441,10 @@ class _Reader:
                 self.emit(SetDeadline(task=tid, hours=None), span, conf)
             case Kind.DURATION_VAGUE:
                 self.ask(f"How long will {label} take now?", span, [tid], "amount")
+                self._vague = (cue.kind, tid, cast(Clarification, self.out[-1]))
             case Kind.SHIFT_VAGUE:
                 self.ask(f"By how many hours is {label} delayed?", span, [tid], "amount")
+                self._vague = (cue.kind, tid, cast(Clarification, self.out[-1]))
             case Kind.CLOCK:
                 self.ask(
                     f"{self.quote((cue.start, cue.end))!r} is a clock time, but the plan counts "
