@@ -1,6 +1,7 @@
 """Classes of message the h corpus showed the rules missing, in phrasings of our own.
 
-A robot sent off for repair, returned to the depot or out of use goes; one lent to us comes,
+A robot sent off for repair, returned to the depot or out of use goes; one lent to us,
+sourced or secured comes,
 and a log's "+1" on a robot is one more of it. A maintenance said done ("battery swap done")
 is no fault. A robot named before a colon with only its state after it ("Camera bot: lens
 cracked") is that robot; a robot named by its id and said down twice in a log is down once.
@@ -61,6 +62,11 @@ ROBOTS: list[tuple[str, list[Change]]] = [
         [RobotCount(robot_type="R6", delta=1)],
     ),
     ("- cargo bots +1 (hired)", [RobotCount(robot_type="R1", delta=1)]),
+    ("we sourced another sprayer from the depot", [RobotCount(robot_type="R6", delta=1)]),
+    (
+        "good news, we have secured one more cargo robot for the rest of the week",
+        [RobotCount(robot_type="R1", delta=1)],
+    ),
     ("Camera bot: lens cracked, not usable", [RobotDown(robot="R7-1")]),
     ("Sprayer: nozzle faulty", [RobotDown(robot="R6-1")]),
     (

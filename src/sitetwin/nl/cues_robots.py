@@ -63,7 +63,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         Kind.ROBOT_ADDED,
         pattern(
             r"\b(?:has\s+|have\s+)?(?:arrived|arrive|arrives|arriving|joined|joins|join|joining"
-            r"|deployed|got|get|getting|acquired)\b(?!\s+(?:sent|taken|pulled|removed|stuck|broken"
+            r"|deployed|got|get|getting|acquired|sourced|source|sourcing|secured)\b(?!\s+(?:sent|taken|pulled|removed|stuck|broken"
             r"|damaged|stolen|recalled))|\b(?:is|are)\s+coming\b|\bon\s+(?:its|their)\s+way\b"
             r"|\b(?:showed|turned)\s+up\b|\b(?:is|are)\s+(?:now\s+)?(?:available|on\s+site|here)\b"
             r"|\b(?:will|we'll|we\s+will|we're\s+going\s+to)\s+have\b(?=[^.;]*\bon\s+site\b)"
