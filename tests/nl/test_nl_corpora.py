@@ -6,7 +6,8 @@ paper-style narratives with capability descriptions and hard distractors in
 ``messages_de``, the former ``bench/corpora/fresh.jsonl`` of authors d and e;
 superintendent emails, forwards and a technician naming robots by what they are in
 ``messages_f``; foreman texts, radio transcripts and a second-language engineer in
-``messages_g``, the former ``fresh2_f`` / ``fresh2_g``), read as the
+``messages_g``, the former ``fresh2_f`` / ``fresh2_g``; a PM's multi-speaker group chat,
+vague client emails and meeting minutes in ``messages_h``, the former ``fresh2_h``), read as the
 paper scores: robot down/up count as their type's number change of -1/+1. These are the
 authors' tune parts; their held-out parts are not in the repository.
 
@@ -37,22 +38,21 @@ CORPORA = (
     "messages_de.jsonl",
     "messages_f.jsonl",
     "messages_g.jsonl",
+    "messages_h.jsonl",
 )
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96, "h": 0.9}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
         "a-0017",
         "a-0019",
         "a-0023",
-        "a-0035",
         "a-0044",
         "a-0065",
         "a-0097",
         "a-0110",
         "b-0042",
-        "c-0031",
         "c-0058",
         "c-0066",
         "c-0085",
@@ -82,11 +82,24 @@ MISSES = frozenset(
         "f-0129",
         "f-0137",
         "f-0142",
-        "g-0033",
-        "g-0038",
         "g-0074",
         "g-0081",
         "g-0085",
+        # messages_h (the former bench/corpora/fresh2_h): tuned on in round 6
+        "h-0006",
+        "h-0030",
+        "h-0032",
+        "h-0054",
+        "h-0056",
+        "h-0059",
+        "h-0066",
+        "h-0068",
+        "h-0076",
+        "h-0080",
+        "h-0090",
+        "h-0093",
+        "h-0105",
+        "h-0149",
     ]
 )
 
@@ -120,6 +133,6 @@ def test_corpus_rate(author: str) -> None:
 
 
 def test_corpora_are_whole() -> None:
-    assert len(MESSAGES) == 940
+    assert len(MESSAGES) == 1090
     assert len({m.id for m in MESSAGES}) == len(MESSAGES)
     assert {m.id for m in MESSAGES} >= MISSES

@@ -18,7 +18,9 @@ longer needed" lifts it and "can go back to the original two hours" is a length.
 is the change before, for that set. In a chat, a line that only agrees on an amount ("ok 1 hr
 then", "1.5 max") is what the thread settles on, for the last length or delay said or the
 one last asked about. A task said to take longer, and the amount given in the next sentence
-without naming it ("Let's allow an extra half hour"), is that length. None of
+without naming it ("Let's allow an extra half hour"), is that length. A delivery that names
+no thing, in a sentence that named one ("the supplier of the duct framing steel ... their
+delivery"), is the move that thing's work waits on. None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -285,4 +287,27 @@ def test_a_length_given_after_it_was_said_to_grow(text: str, expected: list[Chan
 
 def test_a_vague_length_with_no_amount_after_is_asked() -> None:
     result = interpret("the drilling will take longer today. Crew is on it.", case_study())
+    assert result.change_list == [] and result.questions
+
+
+DELIVERIES: list[tuple[str, list[Change]]] = [
+    (
+        "the window frame supplier rang: their delivery slips 45 min",
+        [ShiftStart(task="T2", hours=0.75)],
+    ),
+    (
+        "Conduit install update - the delivery will be 30 min late",
+        [ShiftStart(task="T1", hours=0.5)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), DELIVERIES)
+def test_a_delivery_of_the_thing_just_named(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+def test_a_delivery_after_the_sentence_ends_is_asked() -> None:
+    result = interpret("the painting is on time. the delivery is 1h late", case_study())
     assert result.change_list == [] and result.questions

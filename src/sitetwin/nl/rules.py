@@ -90,6 +90,7 @@ _BARE_SET = re.compile(
     r"\b(?:the\s+)?(?:first|second|third|last|other|1st|2nd|3rd)\s+(?:sets?|series|lot|batch)\b"
     r"|\bset\s+(?:no\.?\s*|#)?(?:[1-9]|one|two|three)\b"
 )
+_SENTENCE_END = re.compile(r"[.!?\n]")
 _VAGUE_ANSWERS = {
     Kind.DURATION_VAGUE: frozenset({Kind.DURATION, Kind.DURATION_DELTA, Kind.DURATION_FACTOR}),
     Kind.SHIFT_VAGUE: frozenset({Kind.SHIFT}),
@@ -589,6 +590,8 @@ class _Reader:
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
+            if any(self._bare_move(m) for m in view.tasks):
+                view = views[i] = self._delivery_of(view, history)
             if self._vague is not None and not (view.tasks or view.robots):
                 view = views[i] = self._amount_for_vague(view)
             ante = _antecedent(named, self._verb_canons, self.text)
@@ -1002,6 +1005,35 @@ class _Reader:
                 continue
             self.out[k] = Draft(new, d.span, d.confidence)
         return True
+
+    def _bare_move(self, m: TaskMention) -> bool:
+        """ "Their delivery": a move that names no thing (any of the moves)."""
+        return m.ambiguous and all(c in self.linker.transport for c in m.candidates)
+
+    def _delivery_of(self, view: _ClauseView, history: list[TaskMention]) -> _ClauseView:
+        """ "The supplier of the duct framing steel ... their delivery will be delayed": a
+        delivery that names no thing, in the sentence that named one, brings that thing
+        for the work named (the one move its task waits on)."""
+        move = next(m for m in view.tasks if self._bare_move(m))
+        named = [m for m in [*history, *view.tasks] if m.end <= move.start and not m.ambiguous]
+        if not named or _SENTENCE_END.search(self.text, named[-1].end, move.start):
+            return view
+        prev = named[-1]
+        if len(prev.targets) != 1:
+            return view
+        tid = prev.targets[0]
+        feeds = [c for c in self.linker.transport if tid in self.project.successors.get(c, ())]
+        if tid in self.linker.transport:
+            feeds = [tid]
+        if len(feeds) != 1:
+            return view
+        tasks = [
+            TaskMention(m.start, m.end, m.candidates, (feeds[0],), 0.75, m.modifier, m.words)
+            if self._bare_move(m) and feeds[0] in m.candidates
+            else m
+            for m in view.tasks
+        ]
+        return replace(view, tasks=tasks)
 
     def _amount_for_vague(self, view: _ClauseView) -> _ClauseView:
         """ "The painting will take longer ... Let's allow an extra half hour": the amount a
