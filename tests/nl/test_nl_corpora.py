@@ -41,7 +41,7 @@ CORPORA = (
     "messages_h.jsonl",
 )
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96, "h": 0.9}
+THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96, "h": 0.91}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
@@ -88,7 +88,6 @@ MISSES = frozenset(
         # messages_h (the former bench/corpora/fresh2_h): tuned on in round 6
         "h-0006",
         "h-0030",
-        "h-0032",
         "h-0054",
         "h-0056",
         "h-0059",

@@ -20,7 +20,9 @@ then", "1.5 max") is what the thread settles on, for the last length or delay sa
 one last asked about. A task said to take longer, and the amount given in the next sentence
 without naming it ("Let's allow an extra half hour"), is that length. A delivery that names
 no thing, in a sentence that named one ("the supplier of the duct framing steel ... their
-delivery"), is the move that thing's work waits on. None of
+delivery"), is the move that thing's work waits on. A later line "it's the windows not the
+frames" moves the change said of the frames to the windows, same copy, same kind of work.
+None of
 these texts is in the corpora: they test the class, not the corpus message it came from.
 """
 
@@ -311,3 +313,24 @@ def test_a_delivery_of_the_thing_just_named(text: str, expected: list[Change]) -
 def test_a_delivery_after_the_sentence_ends_is_asked() -> None:
     result = interpret("the painting is on time. the delivery is 1h late", case_study())
     assert result.change_list == [] and result.questions
+
+
+TASK_FIXED: list[tuple[str, list[Change]]] = [
+    (
+        "Jo: window frames set 2 are 30 min late\nSam: it's the windows not the frames\n"
+        "Jo: yeah windows",
+        [ShiftStart(task="T3.2", hours=0.5)],
+    ),
+    (
+        "the duct move is 1h late. sorry, the duct framing materials, not the duct",
+        [ShiftStart(task="T4", hours=1)],
+    ),
+    # "not" between two tasks in a clause that gives a change is no fix of the one before
+    ("the painting is 1h late, not the wiring", [ShiftStart(task="T13", hours=1)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), TASK_FIXED)
+def test_the_task_a_later_line_puts_right(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -90,6 +90,8 @@ _BARE_SET = re.compile(
     r"\b(?:the\s+)?(?:first|second|third|last|other|1st|2nd|3rd)\s+(?:sets?|series|lot|batch)\b"
     r"|\bset\s+(?:no\.?\s*|#)?(?:[1-9]|one|two|three)\b"
 )
+_NOT_THAT = re.compile(r",?\s+not\s+(?:the\s+)?(?=\w)")
+"""Between the thing meant and the one said wrongly: "it's the windows not the frames"."""
 _SENTENCE_END = re.compile(r"[.!?\n]")
 _VAGUE_ANSWERS = {
     Kind.DURATION_VAGUE: frozenset({Kind.DURATION, Kind.DURATION_DELTA, Kind.DURATION_FACTOR}),
@@ -601,6 +603,10 @@ class _Reader:
                 carried = isinstance(ante, RobotMention) and not (view.tasks or view.robots)
                 view = views[i] = self._view(view.clause, asks, ante, not robot_news)
             before = len(self.out)
+            if not view.cues and self._task_fixed(view):
+                history.extend(view.tasks)
+                named.extend(_named(view))
+                continue
             self._read(views, i, history, last)
             if carried:  # "both cargo robots died ... They're both down": said again of them
                 self.out[before:] = self._not_again(self.out[:before], self.out[before:])
@@ -1004,6 +1010,43 @@ class _Reader:
             else:
                 continue
             self.out[k] = Draft(new, d.span, d.confidence)
+        return True
+
+    def _task_fixed(self, view: _ClauseView) -> bool:
+        """ "Frames for set 2 are 1hr late" ... "it's the windows not the frames": the change
+        said of the second thing is of the first, the same copy and the same kind of work."""
+        c = view.clause
+        fix = _NOT_THAT.search(self.text, c.start, c.end)
+        if fix is None:
+            return False
+        right = [m for m in view.tasks if m.end <= fix.start()]
+        wrong = [m for m in view.tasks if m.start >= fix.end()]
+        if not (right and wrong):
+            return False
+        drafts = [d for d in self.out if isinstance(d, Draft)]
+        old = getattr(drafts[-1].change, "task", None) if drafts else None
+        if not isinstance(old, str) or not any(
+            old in self.linker.members(w) for w in wrong[0].candidates
+        ):
+            return False
+        moving = old in self.linker.transport
+        said = right[-1]
+        loose = said.ambiguous or said.default  # "the windows": which work on them is open
+        kinds = [
+            t
+            for t in (said.candidates if loose else said.targets[:1])
+            if (t in self.linker.transport) == moving
+            and (not loose or t not in wrong[0].candidates)
+        ]
+        if len(kinds) != 1:
+            return False
+        copies, k = self.linker.members(kinds[0]), self.linker.members(old).index(old)
+        if k >= len(copies):
+            return False
+        d = drafts[-1]
+        self.out[self.out.index(d)] = replace(
+            d, change=d.change.model_copy(update={"task": copies[k]})
+        )
         return True
 
     def _bare_move(self, m: TaskMention) -> bool:
