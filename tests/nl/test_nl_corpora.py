@@ -41,7 +41,7 @@ CORPORA = (
     "messages_h.jsonl",
 )
 MESSAGES = [m for f in CORPORA for m in load_messages(DATA / f)]
-THRESHOLDS = {"a": 0.92, "b": 0.99, "c": 0.96, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.96, "h": 0.91}
+THRESHOLDS = {"a": 0.93, "b": 0.99, "c": 0.97, "d": 0.98, "e": 0.94, "f": 0.9, "g": 0.97, "h": 0.91}
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
     [
