@@ -13,20 +13,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from nl_catalogues import big_fleet, case_study, masonry, with_deadline, with_history
+from nl_changes import conflict, count, dep, dur, shift, undep
 
 from sitetwin.changes import (
-    AddConflict,
-    AddDependency,
     Change,
     RemoveConflict,
-    RemoveDependency,
-    RobotCount,
     RobotDown,
     RobotUp,
     SetDeadline,
-    SetDuration,
     SetEarliestStart,
-    ShiftStart,
     apply,
 )
 from sitetwin.domain import Project
@@ -57,30 +52,6 @@ def rounded(changes: list[Change]) -> list[dict[str, object]]:
         d = c.model_dump()
         out.append({k: round(v, 4) if isinstance(v, float) else v for k, v in d.items()})
     return out
-
-
-def dur(task: str, hours: float) -> SetDuration:
-    return SetDuration(task=task, hours=hours)
-
-
-def shift(task: str, hours: float) -> ShiftStart:
-    return ShiftStart(task=task, hours=hours)
-
-
-def dep(pred: str, succ: str) -> AddDependency:
-    return AddDependency(task=pred, successor=succ)
-
-
-def undep(pred: str, succ: str) -> RemoveDependency:
-    return RemoveDependency(task=pred, successor=succ)
-
-
-def conflict(a: str, b: str) -> AddConflict:
-    return AddConflict(tasks=(a, b))
-
-
-def count(rt: str, delta: int) -> RobotCount:
-    return RobotCount(robot_type=rt, delta=delta)
 
 
 CASES: list[tuple[str, str, list[Change]]] = [

@@ -9,20 +9,16 @@ from collections.abc import Callable
 
 import pytest
 from nl_catalogues import big_fleet, case_study, facade, masonry, with_deadline, with_history
+from nl_changes import conflict, count, dep, dur, shift
 
 from sitetwin.changes import (
-    AddConflict,
-    AddDependency,
     Change,
     RemoveConflict,
     RemoveDependency,
-    RobotCount,
     RobotDown,
     RobotUp,
     SetDeadline,
-    SetDuration,
     SetEarliestStart,
-    ShiftStart,
     apply,
 )
 from sitetwin.domain import Project
@@ -36,26 +32,6 @@ PROJECTS: dict[str, Callable[[], Project]] = {
     "deadline": with_deadline,
     "facade": facade,
 }
-
-
-def dur(task: str, hours: float) -> SetDuration:
-    return SetDuration(task=task, hours=hours)
-
-
-def shift(task: str, hours: float) -> ShiftStart:
-    return ShiftStart(task=task, hours=hours)
-
-
-def dep(pred: str, succ: str) -> AddDependency:
-    return AddDependency(task=pred, successor=succ)
-
-
-def count(rt: str, delta: int) -> RobotCount:
-    return RobotCount(robot_type=rt, delta=delta)
-
-
-def conflict(a: str, b: str) -> AddConflict:
-    return AddConflict(tasks=(a, b))
 
 
 def read(text: str, project: str) -> Interpretation:

@@ -11,17 +11,14 @@ from collections.abc import Callable
 
 import pytest
 from nl_catalogues import big_fleet, case_study, facade, fitout, fitout_two_floors, masonry
+from nl_changes import conflict, count, dep, dur, shift
 
 from sitetwin.changes import (
     AddConflict,
-    AddDependency,
     Change,
-    RobotCount,
     RobotDown,
     SetDeadline,
-    SetDuration,
     SetEarliestStart,
-    ShiftStart,
     apply,
 )
 from sitetwin.domain import Project
@@ -35,26 +32,6 @@ PROJECTS: dict[str, Callable[[], Project]] = {
     "fitout": fitout,
     "floors": fitout_two_floors,
 }
-
-
-def dur(task: str, hours: float) -> SetDuration:
-    return SetDuration(task=task, hours=hours)
-
-
-def shift(task: str, hours: float) -> ShiftStart:
-    return ShiftStart(task=task, hours=hours)
-
-
-def dep(pred: str, succ: str) -> AddDependency:
-    return AddDependency(task=pred, successor=succ)
-
-
-def conflict(a: str, b: str) -> AddConflict:
-    return AddConflict(tasks=(a, b))
-
-
-def count(rt: str, delta: int) -> RobotCount:
-    return RobotCount(robot_type=rt, delta=delta)
 
 
 def _key(c: Change) -> object:

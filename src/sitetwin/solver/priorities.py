@@ -11,15 +11,23 @@ and the forward pass that uses the order respects every window.
 
 from __future__ import annotations
 
+import heapq
 import random
 from collections import defaultdict
-from collections.abc import Callable, Hashable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from dataclasses import replace
 from typing import Protocol, TypeVar
 
 from sitetwin.solver.instance import Instance, topological_order
 
-__all__ = ["best_of", "priority_rules", "reversed_instance"]
+__all__ = [
+    "best_of",
+    "conflict_partners",
+    "priority_rules",
+    "reversed_instance",
+    "serial_order",
+    "within_deadlines",
+]
 
 RANDOM_PASSES = 8
 """Randomised perturbations of the longest-path rule, after the fixed rules."""
@@ -38,6 +46,44 @@ class Placed(Protocol):
 
 P = TypeVar("P", bound=Placed)
 Scheduler = Callable[[Instance, Callable[[str], Hashable]], Sequence[P]]
+
+
+def serial_order(inst: Instance, rank: Callable[[str], Hashable]) -> Iterator[str]:
+    """The tasks in serial list order: of those whose predecessors the caller has placed
+    (yielded before), the one of least ``rank``. A task's successors are released when
+    the caller asks for the next one, so it places each task before that."""
+    waiting = {tid: sum(1 for p in t.after if p in inst.tasks) for tid, t in inst.tasks.items()}
+    succ: dict[str, list[str]] = defaultdict(list)
+    for t in inst.tasks.values():
+        for p in t.after:
+            succ[p].append(t.id)
+    ready = [(rank(tid), tid) for tid, n in waiting.items() if n == 0]
+    heapq.heapify(ready)
+    while ready:
+        _, tid = heapq.heappop(ready)
+        yield tid
+        for s in succ[tid]:
+            waiting[s] -= 1
+            if waiting[s] == 0:
+                heapq.heappush(ready, (rank(s), s))
+
+
+def conflict_partners(inst: Instance) -> dict[str, set[str]]:
+    """Per task, the tasks it may not overlap."""
+    partners: dict[str, set[str]] = defaultdict(set)
+    for a, b in inst.conflicts:
+        partners[a].add(b)
+        partners[b].add(a)
+    return partners
+
+
+def within_deadlines(inst: Instance, plan: Sequence[P] | None) -> list[P] | None:
+    """``plan`` as a list when it meets every deadline (a hint must be feasible), else None."""
+    if plan is None:
+        return None
+    if any(x.end > d for x in plan if (d := inst.tasks[x.id].deadline) is not None):
+        return None
+    return list(plan)
 
 
 def priority_rules(inst: Instance) -> list[Mapping[str, Hashable]]:

@@ -10,13 +10,11 @@ is a complete hint (times, robots, units) for a makespan-only solve.
 
 from __future__ import annotations
 
-import heapq
-from collections import defaultdict
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 
 from sitetwin.solver.instance import Instance
-from sitetwin.solver.priorities import best_of
+from sitetwin.solver.priorities import best_of, conflict_partners, serial_order, within_deadlines
 
 __all__ = ["UnitPlacement", "best_unit_schedule", "unit_list_schedule"]
 
@@ -77,22 +75,11 @@ def unit_list_schedule(inst: Instance, rank: Callable[[str], Hashable]) -> list[
     """Serial list scheduling in ``rank`` order (see the module docstring); [] when some
     task's needs exceed the robots that are up (no plan at all)."""
     robots = _Robots(inst)
-    partners: dict[str, set[str]] = defaultdict(set)
-    for a, b in inst.conflicts:
-        partners[a].add(b)
-        partners[b].add(a)
-    waiting = {tid: sum(1 for p in t.after if p in inst.tasks) for tid, t in inst.tasks.items()}
-    succ: dict[str, list[str]] = defaultdict(list)
-    for data in inst.tasks.values():
-        for p in data.after:
-            succ[p].append(data.id)
-    ready = [(rank(tid), tid) for tid, n in waiting.items() if n == 0]
-    heapq.heapify(ready)
+    partners = conflict_partners(inst)
     ends: dict[str, int] = {}
     spans: dict[str, tuple[int, int]] = {}
     out: list[UnitPlacement] = []
-    while ready:
-        _, tid = heapq.heappop(ready)
+    for tid in serial_order(inst, rank):
         task = inst.tasks[tid]
         duration = min(m.duration for m in task.modes)
         units = [c for c, n in sorted(inst.project.tasks[tid].requires.items()) for _ in range(n)]
@@ -117,10 +104,6 @@ def unit_list_schedule(inst: Instance, rank: Callable[[str], Hashable]) -> list[
         out.append(UnitPlacement(tid, t, t + duration, team))
         ends[tid] = t + duration
         spans[tid] = (t, t + duration)
-        for s in succ[tid]:
-            waiting[s] -= 1
-            if waiting[s] == 0:
-                heapq.heappush(ready, (rank(s), s))
     return out
 
 
@@ -129,9 +112,4 @@ def best_unit_schedule(inst: Instance) -> list[UnitPlacement] | None:
     forward-backward; None with started work or when a deadline is missed."""
     if inst.frozen or not inst.tasks:
         return None
-    best = best_of(inst, unit_list_schedule)
-    if best is None:
-        return None
-    if any(x.end > d for x in best if (d := inst.tasks[x.id].deadline) is not None):
-        return None
-    return list(best)
+    return within_deadlines(inst, best_of(inst, unit_list_schedule))

@@ -9,13 +9,11 @@ time its pools, predecessors and conflicts allow, gives a complete feasible hint
 
 from __future__ import annotations
 
-import heapq
-from collections import defaultdict
 from collections.abc import Callable, Hashable
 
 from sitetwin.solver.assign import Scheduled
 from sitetwin.solver.instance import Instance, Mode
-from sitetwin.solver.priorities import best_of
+from sitetwin.solver.priorities import best_of, conflict_partners, serial_order, within_deadlines
 
 __all__ = ["best_list_schedule", "list_schedule", "warm_start"]
 
@@ -82,30 +80,15 @@ def list_schedule(inst: Instance, rank: Callable[[str], Hashable]) -> list[Sched
             rtype = inst.project.robot_by_id[r].type if r in inst.up else None
             if rtype is not None and f.end > lo:
                 pools.book(rtype, 1, lo, f.end)
-    partners: dict[str, set[str]] = defaultdict(set)
-    for a, b in inst.conflicts:
-        partners[a].add(b)
-        partners[b].add(a)
-    waiting = {tid: sum(1 for p in t.after if p in inst.tasks) for tid, t in inst.tasks.items()}
-    succ: dict[str, list[str]] = defaultdict(list)
-    for t in inst.tasks.values():
-        for p in t.after:
-            succ[p].append(t.id)
-    ready = [(rank(tid), tid) for tid, n in waiting.items() if n == 0]
-    heapq.heapify(ready)
+    partners = conflict_partners(inst)
     out: list[Scheduled] = []
-    while ready:
-        _, tid = heapq.heappop(ready)
+    for tid in serial_order(inst, rank):
         x = _place(inst, tid, pools, ends, spans, partners[tid])
         out.append(x)
         ends[tid] = x.end
         spans[tid] = (x.start, x.end)
         for rtype, n in x.mode.team:
             pools.book(rtype, n, x.start, x.end)
-        for s in succ[tid]:
-            waiting[s] -= 1
-            if waiting[s] == 0:
-                heapq.heappush(ready, (rank(s), s))
     return out
 
 
@@ -117,12 +100,7 @@ def best_list_schedule(inst: Instance) -> list[Scheduled] | None:
     """
     if inst.frozen or not inst.tasks:
         return None
-    best = best_of(inst, list_schedule)
-    if best is None:
-        return None
-    if any(x.end > d for x in best if (d := inst.tasks[x.id].deadline) is not None):
-        return None
-    return list(best)
+    return within_deadlines(inst, best_of(inst, list_schedule))
 
 
 def _place(

@@ -1,0 +1,36 @@
+"""Short constructors for the expected changes in the hand-written NL tests."""
+
+from __future__ import annotations
+
+from sitetwin.changes import (
+    AddConflict,
+    AddDependency,
+    RemoveDependency,
+    RobotCount,
+    SetDuration,
+    ShiftStart,
+)
+
+
+def dur(task: str, hours: float) -> SetDuration:
+    return SetDuration(task=task, hours=hours)
+
+
+def shift(task: str, hours: float) -> ShiftStart:
+    return ShiftStart(task=task, hours=hours)
+
+
+def dep(pred: str, succ: str) -> AddDependency:
+    return AddDependency(task=pred, successor=succ)
+
+
+def undep(pred: str, succ: str) -> RemoveDependency:
+    return RemoveDependency(task=pred, successor=succ)
+
+
+def conflict(a: str, b: str) -> AddConflict:
+    return AddConflict(tasks=(a, b))
+
+
+def count(rt: str, delta: int) -> RobotCount:
+    return RobotCount(robot_type=rt, delta=delta)
