@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import gc
 import logging
 import socket
 import sys
@@ -90,6 +91,10 @@ class Server(uvicorn.Server):
 
     async def startup(self, sockets: list[socket.socket] | None = None) -> None:
         await super().startup(sockets)
+        # What the start made (app, schemas, projects, plans) stays out of later full
+        # collections: one over it took 30-60 ms in the middle of a burst (bench mqtt).
+        gc.collect()
+        gc.freeze()
         if self.started and self.on_ready is not None:
             self.on_ready()
 
