@@ -288,6 +288,10 @@ def serve_cmd(
     bim_model: Annotated[Path | None, typer.Option(help="The site's IFC model.")] = None,
     bim_links: Annotated[Path | None, typer.Option(help="Its task links (.bim.json).")] = None,
     time_limit: TimeLimitOpt = 10.0,
+    replan_time_limit: Annotated[
+        float | None,
+        typer.Option(min=0.01, help="Time limit of replans (default: --time-limit)."),
+    ] = None,
     workers: WorkersOpt = 2,
     duplicate_rate: Annotated[
         float, typer.Option(help="Simulation: share of reports delivered twice (testing).")
@@ -313,7 +317,10 @@ def serve_cmd(
         bim_links=bim_links,
         duplicate_rate=duplicate_rate,
     )
-    options = TwinOptions(solve=_options(time_limit, workers, 0, False, 1.0))
+    options = TwinOptions(
+        solve=_options(time_limit, workers, 0, False, 1.0),
+        replan_time_limit_s=replan_time_limit,
+    )
     runtime = Runtime(db, options=options, boot=[(config, load_site_project(project))])
     try:
         runtime.preflight()

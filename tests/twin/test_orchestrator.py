@@ -314,3 +314,34 @@ def _stop(site: Site) -> Callable[[], Awaitable[None]]:
         site.stop()
 
     return stop
+
+
+def test_replans_use_their_own_time_limit(db_url: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    import sitetwin.twin.orchestrator as orchestrator
+    from sitetwin.solver import Result, SolveOptions, solve
+
+    limits: list[tuple[float, bool]] = []
+
+    def spy(project: Project, options: SolveOptions, **kw: object) -> Result:
+        limits.append((options.time_limit_s, kw.get("previous") is not None))
+        return solve(project, options, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(orchestrator, "solve", spy)
+    options = OPTIONS.model_copy(update={"replan_time_limit_s": 3.0})
+    summary = run_site(
+        paper_case_study(), db_url, site="limits", scenario=disruption_scenario(), options=options
+    )
+    assert summary.complete and summary.plan_versions >= 2
+    first, *replans = limits
+    assert first == (OPTIONS.solve.time_limit_s, False)
+    assert replans and all(r == (3.0, True) for r in replans)
+
+
+def test_a_replan_time_limit_must_be_positive() -> None:
+    from pydantic import ValidationError
+
+    from sitetwin.twin.orchestrator import TwinOptions
+
+    with pytest.raises(ValidationError, match="replan_time_limit_s"):
+        TwinOptions(replan_time_limit_s=0)
+    assert TwinOptions().replan_options() == TwinOptions().solve

@@ -32,8 +32,9 @@ import time
 import uuid
 from collections.abc import AsyncGenerator, Awaitable, Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from sitetwin.changes import Change, RobotDown, RobotUp, SetEarliestStart, apply, describe
 from sitetwin.domain.models import Plan, Project
@@ -94,6 +95,9 @@ class TwinOptions(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     solve: SolveOptions = SolveOptions(time_limit_s=10.0)
+    replan_time_limit_s: Annotated[float, Field(gt=0)] | None = None
+    """Time limit of replans, when it should differ from the first plan's: robots wait while
+    a replan runs, but nothing waits for the first plan."""
     tolerance: Tolerance = Tolerance()
     """How far a running task may overrun its planned duration before the site replans."""
     delivery_capabilities: tuple[str, ...] = DELIVERY_CAPABILITIES
@@ -102,6 +106,12 @@ class TwinOptions(BaseModel):
     """At most this many waiting reports are stored in one transaction."""
     idle_poll_s: float = 0.5
     """In ``run(stop_when_stalled=False)``, how often to look again when nothing happens."""
+
+    def replan_options(self) -> SolveOptions:
+        """The solver options of a replan: the first plan's, with the replan time limit."""
+        if self.replan_time_limit_s is None:
+            return self.solve
+        return self.solve.model_copy(update={"time_limit_s": self.replan_time_limit_s})
 
 
 class RunSummary(BaseModel):
@@ -611,7 +621,7 @@ class Site:
         at = grid_up(self.now(), unit)
         baseline = as_run_plan(self._state, at, unit, project)
         result = await asyncio.to_thread(
-            solve, project, self.options.solve, previous=baseline, at_hours=at
+            solve, project, self.options.replan_options(), previous=baseline, at_hours=at
         )
         plan, status, note = result.plan, result.status.value, ""
         if plan is None and result.status is Status.UNKNOWN:
