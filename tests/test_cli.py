@@ -185,3 +185,20 @@ def test_bad_arguments_exit_2(args: list[str]) -> None:
     proc = run(*args)
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_reading_a_message_loads_neither_the_solver_nor_the_benches_nor_the_robot_bus() -> None:
+    """Sub-commands are imported when they run, so ``nl parse`` starts fast."""
+    code = (
+        "import sys\n"
+        "from sitetwin.cli import main\n"
+        "sys.argv = ['sitetwin', 'nl', 'parse', 'wiring will take twice as long', '--json']\n"
+        "try:\n"
+        "    main()\n"
+        "finally:\n"
+        "    heavy = ('ortools', 'sitetwin.solver', 'sitetwin.bench', 'paho', 'ifcopenshell')\n"
+        "    print(sorted(m for m in heavy if m in sys.modules), file=sys.stderr)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert json.loads(proc.stdout)["changes"] == [{"constraint_type": 2, "parameters": ["T12", 4]}]
+    assert proc.stderr.strip() == "[]"

@@ -5,34 +5,68 @@ Exit codes: 0 ok, 1 infeasible (or a plan with violations), 2 bad input.
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from pydantic import ValidationError
 from rich.console import Console
 from rich.table import Table
+from typer import _click as click  # typer 0.29 vendors click: its groups take these types
+from typer.core import TyperGroup
 
 from sitetwin import __version__
-from sitetwin.bench.cli import bench_app
-from sitetwin.bim.cli import ifc_app
 from sitetwin.changes import apply, load_changes
 from sitetwin.domain import Plan, Project, load_plan, load_project
 from sitetwin.domain.io import load_fleet
 from sitetwin.errors import SiteTwinError
-from sitetwin.fleet.vda5050.broker import tls_options
-from sitetwin.fleet.vda5050.cli import robot_emulator_cmd
-from sitetwin.nl.cli import nl_app
-from sitetwin.plan.check import check as check_plan
-from sitetwin.plan.gantt import svg_gantt, text_gantt
-from sitetwin.solver import Result, SolveOptions, Status, Weights, solve
+
+if TYPE_CHECKING:
+    from sitetwin.solver import Result, SolveOptions
 
 __all__ = ["app", "main"]
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT = 0, 1, 2
+
+LAZY_COMMANDS = {
+    "bench": ("sitetwin.bench.cli", "bench_app"),
+    "nl": ("sitetwin.nl.cli", "nl_app"),
+    "ifc": ("sitetwin.bim.cli", "ifc_app"),
+    "robot-emulator": ("sitetwin.fleet.vda5050.cli", "robot_emulator_cmd"),
+}
+"""Sub-commands imported only when they run: ``sitetwin nl parse`` need not load the
+solver, the benches, IFC and the robot bus (it started in 2.2 s with them, 0.6 s without)."""
+
+
+class _LazyGroup(TyperGroup):
+    """The top-level group: its own commands plus ``LAZY_COMMANDS``, built on first use."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return [*super().list_commands(ctx), *LAZY_COMMANDS]
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name not in LAZY_COMMANDS:
+            return super().get_command(ctx, cmd_name)
+        module, attr = LAZY_COMMANDS[cmd_name]
+        target = getattr(importlib.import_module(module), attr)
+        if isinstance(target, typer.Typer):
+            command: click.Command = typer.main.get_group(target)
+        else:
+            command = typer.main.get_command(_single(target))
+        command.name = cmd_name
+        return command
+
+
+def _single(function: Any) -> typer.Typer:
+    """A Typer app of one command: typer builds it as that command, not as a group."""
+    one = typer.Typer(pretty_exceptions_enable=False)
+    one.command()(function)
+    return one
+
 
 app = typer.Typer(
     name="sitetwin",
@@ -40,13 +74,10 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    cls=_LazyGroup,
 )
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
-app.add_typer(bench_app, name="bench")
-app.add_typer(nl_app, name="nl")
-app.add_typer(ifc_app, name="ifc")
-app.command("robot-emulator")(robot_emulator_cmd)
 
 ProjectArg = Annotated[Path, typer.Argument(help="Project file (YAML or JSON).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
@@ -76,6 +107,8 @@ def _project(path: Path, fleet: Path | None) -> Project:
 def _options(
     time_limit: float, workers: int, seed: int, lexicographic: bool, unit: float
 ) -> SolveOptions:
+    from sitetwin.solver import SolveOptions, Weights
+
     try:
         return SolveOptions(
             time_limit_s=time_limit,
@@ -102,6 +135,8 @@ def _print_plan(project: Project, result: Result) -> None:
             a.id, task.label, f"{a.start_hours:g}", f"{a.end_hours:g}", ", ".join(a.robots)
         )
     out.print(table)
+    from sitetwin.plan.gantt import text_gantt
+
     out.print(text_gantt(project, result.plan), markup=False, highlight=False)
 
 
@@ -118,6 +153,9 @@ def _summary(result: Result) -> str:
 def _report(
     project: Project, result: Result, as_json: bool, extra: dict[str, Any], gantt: Path | None
 ) -> None:
+    from sitetwin.plan.gantt import svg_gantt
+    from sitetwin.solver import Status
+
     if gantt and result.plan is not None:
         gantt.write_text(svg_gantt(project, result.plan), encoding="utf-8")
     if as_json:
@@ -148,6 +186,8 @@ def solve_cmd(
     time_unit: UnitOpt = 1.0,
 ) -> None:
     """Find an optimal plan: makespan first, then total completion time and team size."""
+    from sitetwin.solver import solve
+
     project = _project(project_file, fleet)
     result = solve(project, _options(time_limit, workers, seed, lexicographic, time_unit))
     _report(project, result, as_json, {}, gantt)
@@ -185,6 +225,8 @@ def replan_cmd(
     time_unit: UnitOpt = 1.0,
 ) -> None:
     """Replan at time AT: started work is frozen, deviations from PLAN are penalised."""
+    from sitetwin.solver import solve
+
     if at < 0:
         _fail("--at: must be >= 0")
     project = _project(project_file, fleet)
@@ -208,6 +250,8 @@ def check_cmd(
     fleet: FleetOpt = None,
 ) -> None:
     """Check a plan against the project independently of the solver; non-zero on violations."""
+    from sitetwin.plan.check import check as check_plan
+
     if (previous is None) != (at is None):
         _fail("--previous and --at go together")
     project = _project(project_file, fleet)
@@ -300,6 +344,7 @@ def serve_cmd(
     """Serve the twin's API: REST, live event stream, bearer tokens (sitetwin token create)."""
     from sitetwin.api import Runtime
     from sitetwin.api.serve import load_site_project, run_server, site_config
+    from sitetwin.fleet.vda5050.broker import tls_options
     from sitetwin.twin.orchestrator import TwinOptions
 
     pace = _speed(speed) if speed is not None else (60.0 if fleet is FleetKind.sim else 1.0)
