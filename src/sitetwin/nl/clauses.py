@@ -31,7 +31,7 @@ _RUN_ON = re.findall(
 """Words a hard-wrapped line may end on mid-sentence ("the painting will take\n2 hours")."""
 _LINE = (
     r"\n\s*\n\s*|\n\s*(?=[-*\u2022>]|\d+[.)]\s)"
-    r"|(?<![,&+/(-])" + "".join(rf"(?<!\b{w})" for w in _RUN_ON) + r"\n\s*"
+    r"|(?=\n)(?<![,&+/(-])" + "".join(rf"(?<!\b{w})" for w in _RUN_ON) + r"\n\s*"
 )
 """A blank line, a line break before a list item, or one after a line that does not run on
 (chat turns, log lines, notes): a line says its own thing unless it ends mid-phrase."""

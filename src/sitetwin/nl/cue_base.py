@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 from sitetwin.nl.numbers import CLOCK, DURATION, FACTOR, NUMBER, TIME_OR_DURATION, TIMEPOINT
+from sitetwin.nl.prefilter import required_literals
 
 __all__ = [
     "CANT",
@@ -137,7 +138,7 @@ class LazyPattern:
     import, nor for the patterns a text never reaches (see ``needs``).
     """
 
-    __slots__ = ("_compiled", "needs", "pattern")
+    __slots__ = ("_compiled", "_filtered", "_literals", "needs", "pattern")
 
     def __init__(self, source: str) -> None:
         m = _NEEDS.search(source)
@@ -148,12 +149,25 @@ class LazyPattern:
             source = source.replace(key, value)
         self.pattern = source
         self._compiled: re.Pattern[str] | None = None
+        self._literals: re.Pattern[str] | None = None
+        self._filtered = False
 
     @property
     def compiled(self) -> re.Pattern[str]:
         if self._compiled is None:
             self._compiled = re.compile(self.pattern)
         return self._compiled
+
+    def may_match(self, text: str, pos: int, endpos: int) -> bool:
+        """False only if no match can lie in ``text[pos:endpos]``: one of the strings every
+        match contains (``prefilter``) is missing. One plain alternation, far cheaper than
+        the pattern."""
+        if not self._filtered:
+            lits = required_literals(self.pattern)
+            if lits is not None:
+                self._literals = re.compile("|".join(map(re.escape, sorted(lits))))
+            self._filtered = True
+        return self._literals is None or self._literals.search(text, pos, endpos) is not None
 
     @property
     def has_value(self) -> bool:

@@ -101,6 +101,8 @@ def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
     for spec in _SPECS:
         if spec.pattern.needs is not None and spec.pattern.needs not in present:
             continue
+        if not spec.pattern.may_match(text, start, stop):
+            continue
         for m in spec.pattern.finditer(text, start, stop):
             if m.end() == m.start():
                 continue

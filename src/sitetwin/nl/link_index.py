@@ -183,6 +183,10 @@ class LinkIndex:
                     self._type_names.append((variant[:-1], rt))
         for w in robot_canons:
             self._heads[w] = set(p.robot_types)
+        self._names_by_first: dict[str, list[tuple[tuple[str, ...], str]]] = {}
+        """The type names by their first word, for a scan that tries only those a word starts."""
+        for variant, rt in self._type_names:
+            self._names_by_first.setdefault(variant[0], []).append((variant, rt))
         # capability phrases
         cap_words: dict[str, set[str]] = {}
         for cap in self._all_capabilities():
@@ -301,10 +305,16 @@ class LinkIndex:
         return (found.pop(),) if len(found) == 1 else ()
 
     def _words_in(
-        self, text: str, start: int, end: int, masked: Sequence[tuple[int, int]]
+        self,
+        text: str,
+        start: int,
+        end: int,
+        masked: Sequence[tuple[int, int]],
+        tokens: Sequence[Token] | None = None,
     ) -> list[tuple[Token, Word | None]]:
+        """``tokens``: the stretch's tokens if already split (one split per clause)."""
         out: list[tuple[Token, Word | None]] = []
-        for tok in tokenize(text, start, end):
+        for tok in tokenize(text, start, end) if tokens is None else tokens:
             if any(s <= tok.start < e for s, e in masked):
                 out.append((tok, None))
                 continue

@@ -15,7 +15,7 @@ from sitetwin.nl.link_index import LinkIndex, Word
 from sitetwin.nl.mentions import RobotMention
 from sitetwin.nl.numbers import COUNT, Count, parse_count, parse_ordinal
 from sitetwin.nl.robot_nouns import LIGHT, PAIR_OF_GRIPPERS, implied
-from sitetwin.nl.text import Token, canon
+from sitetwin.nl.text import Token, canon, tokenize
 
 __all__ = ["RobotLinks"]
 
@@ -117,9 +117,14 @@ class RobotLinks(LinkIndex):
                     found.append(self._typed(text, start, m.start(), e, rt, 1.0, m.group()))
         # Full names first ("heavy manipulator"), then robot nouns with the capabilities said
         # around them ("a robot with a spray gun"), then names said without "robot" ("sprayer").
-        found.extend(self._named(text, start, end, self._words_in(text, start, end, taken), taken))
-        found.extend(self._described(text, start, self._words_in(text, start, end, taken), taken))
-        words = self._words_in(text, start, end, taken)
+        tokens = tokenize(text, start, end)
+        found.extend(
+            self._named(text, start, end, self._words_in(text, start, end, taken, tokens), taken)
+        )
+        found.extend(
+            self._described(text, start, self._words_in(text, start, end, taken, tokens), taken)
+        )
+        words = self._words_in(text, start, end, taken, tokens)
         found.extend(self._named(text, start, end, words, taken, headless=True))
         found.sort(key=lambda m: m.start)
         return _appositions(text, found)
@@ -169,9 +174,7 @@ class RobotLinks(LinkIndex):
     ) -> list[RobotMention]:
         """Robot type names and aliases; the longest name wins, equal names stay open."""
         out: list[RobotMention] = []
-        by_first: dict[str, list[tuple[tuple[str, ...], str]]] = {}
-        for variant, rt in self._type_names:
-            by_first.setdefault(variant[0], []).append((variant, rt))
+        by_first = self._names_by_first
         i = 0
         while i < len(words):
             hits: dict[str, float] = {}
