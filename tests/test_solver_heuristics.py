@@ -7,7 +7,6 @@ optimum; the schedules handed over as hints must be feasible, or CP-SAT would dr
 from __future__ import annotations
 
 import importlib
-import random
 from itertools import pairwise
 
 import pytest
@@ -20,33 +19,10 @@ from sitetwin.solver.objective import new_solver
 from sitetwin.solver.priorities import best_of, priority_rules, reversed_instance
 from sitetwin.solver.unitlist import UnitPlacement, best_unit_schedule, unit_list_schedule
 from sitetwin.solver.warmstart import list_schedule
-from solver_cases import MAKESPAN, random_rcpsp
+from solver_cases import MAKESPAN, random_mspsp, random_rcpsp
 
 solve_module = importlib.import_module("sitetwin.solver.solve")
 pooled = importlib.import_module("sitetwin.solver.pooled")
-
-
-def random_mspsp(seed: int, n: int = 8, workers: int = 5, skills: int = 3) -> Project:
-    """Workers of one robot each with 1-2 skills; tasks needing 1-2 units of 1-2 skills."""
-    rng = random.Random(seed)
-    names = [f"s{k}" for k in range(skills)]
-    robot_types = {}
-    for w in range(workers):
-        mine = rng.sample(names, rng.randint(1, 2))
-        robot_types[f"W{w}"] = RobotType(name=f"W{w}", capabilities=dict.fromkeys(mine, 1), count=1)
-    holders = {s: sum(1 for rt in robot_types.values() if s in rt.capabilities) for s in names}
-    held = [s for s in names if holders[s]]
-    tasks: dict[str, Task] = {}
-    for j in range(n):
-        after = [f"A{p}" for p in range(j) if rng.random() < 0.2]
-        need = {s: rng.randint(1, min(2, holders[s])) for s in rng.sample(held, 1)}
-        tasks[f"A{j}"] = Task(duration_hours=rng.randint(1, 5), requires=need, after=after)
-    return Project(
-        name=f"mspsp{seed}",
-        robot_types=robot_types,
-        tasks=tasks,
-        capability_mode="one_per_robot",
-    )
 
 
 def _check_units(project: Project, placements: list[UnitPlacement]) -> None:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from sitetwin.solver.bounds import heads
 from sitetwin.solver.instance import Instance, topological_order
+from sitetwin.solver.skills import skill_pools
 
 __all__ = ["EnergyBounds", "energy_bounds"]
 
@@ -46,26 +47,22 @@ def _pools(inst: Instance) -> list[tuple[int, dict[str, int]]]:
     """(capacity, least energy per task) of every pool.
 
     Pooled models: each robot type. Robot-by-robot models (``one_per_robot``, MSPSP-like),
-    where each robot covers one capability unit: each capability (its holders) and all
-    robots together.
+    where each robot covers one capability unit: the Hall-type capability sets of
+    ``solver.skills`` (each capability, all robots, and the tightest sets in between).
     """
+
+    def duration(t: str) -> int:
+        return min(m.duration for m in inst.tasks[t].modes)
+
     if not inst.assignment:
         return [
             (cap, {t: min(m.duration * m.uses(r) for m in d.modes) for t, d in inst.tasks.items()})
             for r, cap in inst.capacity.items()
             if cap > 0
         ]
-    project = inst.project
-    up = [r for robots in inst.robots_of.values() for r in robots]
-    caps = {t: rt.capabilities for t, rt in project.robot_types.items()}
-    needs = {t: project.tasks[t].requires for t in inst.tasks}
-    duration = {t: min(m.duration for m in d.modes) for t, d in inst.tasks.items()}
-    pools = [(len(up), {t: duration[t] * sum(needs[t].values()) for t in inst.tasks})]
-    for c in sorted({c for need in needs.values() for c in need}):
-        holders = sum(1 for r in up if caps[project.robot_by_id[r].type].get(c, 0) > 0)
-        if holders > 0:
-            pools.append((holders, {t: duration[t] * needs[t].get(c, 0) for t in inst.tasks}))
-    return pools
+    return [
+        (p.holders, {t: duration(t) * q for t, q in p.demand.items()}) for p in skill_pools(inst)
+    ]
 
 
 def energy_bounds(inst: Instance) -> EnergyBounds:

@@ -18,6 +18,7 @@ from sitetwin.solver.bounds import EndSumBound, conflict_cliques, end_sum_bounds
 from sitetwin.solver.energy import EnergyBounds, energy_bounds
 from sitetwin.solver.instance import Instance, Mode
 from sitetwin.solver.objective import deviation, time_deviation
+from sitetwin.solver.skills import skill_pools
 from sitetwin.solver.symmetry import identical_copies
 from sitetwin.solver.unitlist import UnitPlacement
 
@@ -109,7 +110,8 @@ class PooledModel:
             self._add_unit_assignment()
         elif inst.previous and robots:
             self._add_robot_choice()
-        elif not soft:
+        # Redundant bounds hold for robot-by-robot models too (their pools are skill sets).
+        if not soft and (inst.assignment or not (inst.previous and robots)):
             extra = redundant if redundant is not None else Redundant.of(inst)
             self._break_copy_symmetry(extra.copies)
             self._add_end_sum_bounds(extra.end_sums)
@@ -274,8 +276,9 @@ class PooledModel:
     def _add_unit_assignment(self) -> None:
         """``one_per_robot`` projects: every robot of a task's team covers one capability unit.
 
-        Per robot a NoOverlap of the tasks it may do; per capability a redundant cumulative
-        (fixed demands, so it propagates well) over the robots that have it.
+        Per robot a NoOverlap of the tasks it may do; per Hall-type capability set a
+        redundant cumulative (fixed demands, so it propagates well) over the robots that
+        have one of its capabilities (``solver.skills``).
         """
         m, inst = self.model, self.inst
         caps = {t: rt.capabilities for t, rt in inst.project.robot_types.items()}
@@ -307,26 +310,9 @@ class PooledModel:
         for intervals in per_robot.values():
             if len(intervals) > 1:
                 m.add_no_overlap(intervals)
-        up = [r for robots in inst.robots_of.values() for r in robots]
-        skill_holders = {
-            c: sum(1 for r in up if caps[inst.project.robot_by_id[r].type].get(c, 0) > 0)
-            for task in inst.project.tasks.values()
-            for c in task.requires
-        }
-        for c, holders in skill_holders.items():
-            users = [
-                (self.vars[tid].interval, inst.project.tasks[tid].requires[c])
-                for tid in inst.tasks
-                if c in inst.project.tasks[tid].requires
-            ]
-            if sum(n for _, n in users) > holders:
-                m.add_cumulative([iv for iv, _ in users], [n for _, n in users], holders)
-        busy = [
-            (self.vars[tid].interval, sum(inst.project.tasks[tid].requires.values()))
-            for tid in inst.tasks
-        ]
-        if sum(n for _, n in busy) > len(up):
-            m.add_cumulative([iv for iv, _ in busy], [n for _, n in busy], len(up))
+        for pool in skill_pools(inst):
+            users = [(self.vars[tid].interval, q) for tid, q in pool.demand.items()]
+            m.add_cumulative([iv for iv, _ in users], [q for _, q in users], pool.holders)
 
     def _break_copy_symmetry(self, chains: Iterable[Sequence[str]]) -> None:
         """Identical copies of a task group are interchangeable: order them by one task."""
