@@ -99,12 +99,24 @@ def _report(out: Path) -> dict[str, Any]:
     return data
 
 
+@pytest.mark.parametrize("command", [["psplib"], ["mspsp", "--set", "1a"]])
+def test_an_unknown_instance_name_is_bad_input(
+    root: Path, tmp_path: Path, command: list[str]
+) -> None:
+    proc = bench(*command, "--data", root, "--instances", "tiny_00,nosuch", "--out", tmp_path)
+    assert proc.returncode == 2
+    assert "nosuch" in proc.stderr
+    assert not (tmp_path / "report.json").exists()
+
+
 @pytest.mark.parametrize(
     ("command", "family", "known"),
     [
         (["psplib"], "j30", PSPLIB_OPTIMUM),
         (["mspsp", "--set", "1a"], "mspsp-1a", MSPSP_OPTIMUM),
         (["fjsp", "--instances", "Mk01"], "brandimarte", FJSP_OPTIMUM),
+        (["psplib", "--instances", "j30tiny_1.sm"], "j30", PSPLIB_OPTIMUM),
+        (["mspsp", "--instances", "tiny_00"], "mspsp-1a", MSPSP_OPTIMUM),
     ],
 )
 def test_bench_commands_reach_the_known_values(

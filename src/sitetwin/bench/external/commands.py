@@ -90,6 +90,23 @@ def _pick(cases: list[Case], first: int | None, sample: int | None, seed: int) -
     return cases[:first] if first is not None else select(cases, sample, seed)
 
 
+InstancesOpt = Annotated[
+    str | None,
+    typer.Option(help="Comma-separated instance names (file names without extension)."),
+]
+
+
+def _named(cases: list[Case], instances: str | None) -> list[Case]:
+    """The cases named in ``--instances`` (all without it), in the set's order."""
+    if not instances:
+        return cases
+    wanted = {x.strip().removesuffix(".sm").removesuffix(".dzn") for x in instances.split(",")}
+    wanted.discard("")
+    if missing := sorted(wanted - {c.name for c in cases}):
+        _fail(f"--instances: no instance {missing[0]!r} in the selected set(s)")
+    return [c for c in cases if c.name in wanted]
+
+
 def _print(summaries: list[KnownSummary]) -> None:
     table = Table(title="against the known values", title_justify="left")
     cols = ("family", "n", "at known", "below", "above", "proven", "mean gap", "max gap", "s")
@@ -198,6 +215,7 @@ def psplib_cmd(
     jobs: JobsOpt = 1,
     workers: WorkersOpt = 2,
     time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 10.0,
+    instances: InstancesOpt = None,
     first: FirstOpt = None,
     sample: SampleOpt = None,
     seed: SeedOpt = 0,
@@ -211,13 +229,14 @@ def psplib_cmd(
         require("pyjobshop", "pyjobshop", "--compare")
     root = _root(data)
     try:
-        cases = _pick(psplib_cases(root), first, sample, seed)
+        cases = _pick(_named(psplib_cases(root), instances), first, sample, seed)
     except InputError as e:
         _fail(str(e))
     _run(
         title="PSPLIB J30",
         argv=_argv(
             "psplib",
+            instances=instances,
             jobs=jobs,
             workers=workers,
             time_limit=time_limit,
@@ -257,6 +276,7 @@ def mspsp_cmd(
     jobs: JobsOpt = 1,
     workers: WorkersOpt = 2,
     time_limit: Annotated[float, typer.Option(help="Seconds per solve.")] = 10.0,
+    instances: InstancesOpt = None,
     first: Annotated[int | None, typer.Option(min=1, help="Only the first N of each set.")] = None,
     sample: SampleOpt = None,
     seed: SeedOpt = 0,
@@ -268,14 +288,16 @@ def mspsp_cmd(
     root = _root(data)
     sets = MSPSP_SETS if MspspSet.all in subset else tuple(dict.fromkeys(s.value for s in subset))
     try:
+        named = _named([c for s in sets for c in mspsp_cases(root, (s,))], instances)
         cases: list[Case] = []
         for s in sets:
-            cases += _pick(mspsp_cases(root, (s,)), first, sample, seed)
+            cases += _pick([c for c in named if c.family == f"mspsp-{s}"], first, sample, seed)
     except InputError as e:
         _fail(str(e))
     argv = ["sitetwin", "bench", "mspsp"] + [x for s in subset for x in ("--set", s.value)]
-    argv += _argv("", jobs=jobs, workers=workers, time_limit=time_limit, first=first,
-                  sample=sample, seed=seed if sample else None, out=out_dir)[3:]  # fmt: skip
+    argv += _argv("", instances=instances, jobs=jobs, workers=workers, time_limit=time_limit,
+                  first=first, sample=sample, seed=seed if sample else None,
+                  out=out_dir)[3:]  # fmt: skip
     _run(
         title="MSPSP " + ", ".join(sets),
         argv=argv,
