@@ -100,7 +100,7 @@ def test_fuzzy_matches_are_less_certain() -> None:
 
 
 def test_hedged_text_is_less_certain() -> None:
-    assert confidence("painting might take 2 hours") < confidence("painting takes 2 hours")
+    assert confidence("painting probably takes 2 hours") < confidence("painting takes 2 hours")
 
 
 def test_full_names_are_more_certain_than_a_word_of_them() -> None:

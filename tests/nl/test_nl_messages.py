@@ -165,8 +165,10 @@ MESSAGES: list[tuple[str, str, list[Change]]] = [
         "Inspection has to be finished within 3 hours of the start.",
         [SetDeadline(task="T14", hours=3)],
     ),
-    ("case", "I think painting might take 2 hours", [dur("T13", 2)]),
-    ("case", "Painting will probably be an hour late, not sure yet.", [shift("T13", 1)]),
+    # only possible, or left open: no change (as in the tuned corpora, c-0009, a-0078, d-0148)
+    ("case", "I think painting might take 2 hours", []),
+    ("case", "Painting will probably be an hour late, not sure yet.", []),
+    ("case", "Painting will probably be an hour late.", [shift("T13", 1)]),
     ("case", "The window installers say T9.2 needs 45 minutes.", [dur("T9.2", 0.75)]),
     ("case", "Painting takes two hours. Painting takes two hours.", [dur("T13", 2)] * 2),
     (

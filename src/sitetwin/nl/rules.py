@@ -36,6 +36,7 @@ from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.fallback import fallback_cues, per_item
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
+from sitetwin.nl.modality import retracts, undecided, unreal
 from sitetwin.nl.model import About, Clarification, Interpretation
 from sitetwin.nl.numbers import (
     DURATION,
@@ -119,7 +120,7 @@ _REJECTED = re.compile(
 """A proposal the meeting turned down ("Proposal to add a clash ... - NOT agreed"): what its
 sentence says before this is not a change."""
 _POLITE_IF = re.compile(
-    r"\bif\s+(?:poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
+    r"\beven\s+if\b|\bif\s+(?:i'm\s+honest|i\s+am\s+honest|you\s+ask\s+me|poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
     r"|convenient|at\s+all\s+possible)\b"
 )
 """A polite "if" that supposes nothing: "move the inspection earlier if poss"."""
@@ -172,7 +173,7 @@ _SUBJECT_KINDS = frozenset(
 )
 _CORRECTION = re.compile(
     r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
-    r"|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my)"
+    r"|scrap\s+that|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my)"
     r"|(?:says|said|reckons|confirms)(?=[^.;\n]*\bnow\b)|now\s+(?:\w+\s+){0,2}says"
     r"|actually\s+no|no\s+wait)\b"
 )
@@ -409,6 +410,11 @@ _NEED_NOT = re.compile(
     r"\b(?:don't|do\s+not|doesn't|does\s+not|won't|no\s+need|needn't)\s+(?:need|have|want|require)?"
 )
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
+_AMOUNT = re.compile(
+    r"\d(?!\w*\s*(?:as\s+(?:originally\s+)?planned|as\s+scheduled|as\s+before))"
+    r"|\b(?:an?\s+hour|half\s+an?\s+hour|(?:one|two|three|four|five|six)\s+(?:hours?|min))"
+)
+"""An amount said anew, not the plan's own ("it's 2h as planned" restores, "2 hours" sets)."""
 _DROPPED = re.compile(r"\b(?:never\s+mind|nevermind|forget\s+it|disregard\s+(?:that|this))\b")
 """A speaker giving up on what they were saying: "the heavy one that does the - never mind"."""
 
@@ -580,13 +586,16 @@ class _Reader:
         unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
         views = [self._view(c, c.sentence in asking) for c in clauses]
         views = self._unrejected(views)
+        open_ = {c.sentence for c in clauses if undecided(c.text)}
+        views = [replace(v, skipped=True) if v.clause.sentence in open_ else v for v in views]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
         said: set[tuple[str, ...]] = set()
         named: list[TaskMention | RobotMention] = []
         robot_news = False  # a robot change read since a robot was last named
         for i, view in enumerate(views):
-            if view.skipped:  # asks or supposes; still names what "it" may refer to next
+            if view.skipped:
+                self._retract(view)  # asks or supposes; still names what "it" may refer to next
                 if view.clause.question and view.tasks and view.cues:
                     self._asked = view
                 history.extend(view.tasks)
@@ -623,10 +632,38 @@ class _Reader:
                 self.out[before:] = [d for d in self.out[before:] if not _back(d)]
             if view.clause.sentence in still or unhurt:  # "still working but slower"
                 self.out[before:] = [d for d in self.out[before:] if not _robot_said(d)]
+            self._retract(view)  # after its own changes: "wiring +2h - wrong site, disregard"
             said = {self._about(d.change) for d in self.out[before:] if isinstance(d, Draft)}
             last = self._last or last
             history.extend(view.tasks)
             named.extend(_named(view))
+
+    def _retract(self, view: _ClauseView) -> None:
+        """ "never mind", "ignore what I said about the drilling", "wrong site, disregard":
+        changes said before go. "That"/"never mind" takes back the sentence before and this
+        one; "the last bit" the last change; "everything"/"my last message" all of them;
+        "about X" only those about X. Changes said after the words stand; a bare new amount
+        ("scrap that, 2 hours") corrects instead (``_CORRECTION``)."""
+        c = view.clause
+        scope = retracts(c.text)
+        if scope is None or (_AMOUNT.search(c.text, scope.at) and not view.tasks):
+            return
+        until = self._repaired.span(c.start + scope.at, c.end)[0]
+        drafts = [d for d in self.out if isinstance(d, Draft) and d.span[0] < until]
+        if scope.about is not None:
+            named = {
+                t for m in view.tasks if m.start >= c.start + scope.about for t in m.candidates
+            }
+            gone = [d for d in drafts if named & set(_subject_of(d.change))]
+        elif scope.reach == "all":
+            gone = drafts
+        else:  # the clause before ("that last bit"), or the sentence before and this one
+            earlier = [x for x in self._clauses if x.start < c.start] or [c]
+            near = [x for x in earlier if x.sentence >= c.sentence - 1]
+            first = earlier[-1] if scope.reach == "last" else (near or earlier)[0]
+            since = self._repaired.span(first.start, first.end)[0]
+            gone = [d for d in drafts if d.span[0] >= since]
+        self.out = [d for d in self.out if not any(d is g for g in gone)]
 
     def _unrejected(self, views: list[_ClauseView]) -> list[_ClauseView]:
         """Clauses of a sentence before the word that turns its proposal down are skipped."""
@@ -1260,6 +1297,9 @@ class _Reader:
         supposed = not request and bool(_HYPOTHETICAL.search(_POLITE_IF.sub(" ", body)))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
+        skipped = skipped or (  # "might take 3 h"; not "appreciated if it could be done by 3"
+            unreal(body) and not (request or _POLITE.search(body) or _CORRECTION.search(body))
+        )
         off = _CALLED_OFF.search(body)
         skipped = skipped or bool(off and not _OR_ELSE.search(body, 0, off.start()))
         return _ClauseView(clause, tasks, robots, cues, skipped)

@@ -1,0 +1,86 @@
+"""Modality: whether a clause states a change as decided, or only supposes, floats or drops it.
+
+A schedule change is a decision. The same words that state one ("painting takes 2 hours")
+state none when they are only possible ("might take 2 hours", "worst case 2 hours"), offered
+for discussion ("I suggest ...", "to be discussed"), an expectation that was ("was supposed
+to take 1 hour"), or taken back later in the message ("never mind", "disregard", "wrong
+site"). ``rules`` asks these questions of each clause; negation next to a cue and plain
+conditionals ("if", "in case") are handled there, this module holds the rest.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+__all__ = ["Retraction", "retracts", "undecided", "unreal"]
+
+_POSSIBLE = re.compile(
+    r"\b(?:might|may\s+(?:need|have|be|well|take|slip|end\s+up|also)|worst\s+case|best\s+case"
+    r"|potentially"
+    r"|(?:is|are|was|were)\s+(?:supposed|meant)\s+to|(?<!than\s)(?<!as\s)(?:originally|initially)"
+    r"|(?:was|were|had\s+been)\s+(?:planned|scheduled|expected)\s+to)\b"
+)
+"""Possibility, or a plan that was: "might take 3 hours", "was supposed to take 1 hour".
+"May run / go ahead" permits (an order or clash lifted) and "could take up to" warns of an
+amount to plan for: both still state something."""
+_PROPOSED = re.compile(
+    r"\b(?:i\s+(?:would\s+)?(?:suggest|propose|recommend)|(?:my\s+)?(?:suggestion|proposal)\s*:"
+    r"|how\s+about|what\s+about|maybe\s+we\s+(?:should|could|can)|perhaps\s+we\s+(?:should|could)"
+    r"|we\s+could|shall\s+we|should\s+we|why\s+don't\s+we|(?:thinking|thought)\s+(?:about|of)"
+    r"|option\s+(?:is|would\s+be)|one\s+option)\b"
+)
+"""Put forward, not decided: "I suggest delaying ...", "how about letting ...", "we could"."""
+_UNDECIDED = re.compile(
+    r"\b(?:not\s+sure\s+yet|tb[cd]|to\s+be\s+(?:discussed|confirmed|decided|agreed)"
+    r"|(?:not|nothing)\s+(?:is\s+|yet\s+|been\s+)*(?:decided|confirmed|final|agreed)"
+    r"|hard\s+to\s+say|we(?:'ll|\s+will)\s+see|let's\s+(?:decide|discuss|talk)|up\s+for\s+discussion|for\s+discussion|thoughts\s*\?"
+    r"|what\s+do\s+you\s+(?:think|reckon)|any\s+objections|decide\s+(?:tomorrow|later)"
+    r"|will\s+(?:confirm|decide)\s+(?:later|tomorrow|after|once|when|in\s+the))"
+)
+"""A sentence that leaves what it says open: "..., not sure yet", "- to be discussed"."""
+_RETRACTS = re.compile(
+    r"^(?:(?:oh|ok|okay|sorry|actually|wait|no)[\s,]+)*(?:never\s*mind|nvm"
+    r"|(?:scrap|scratch|ignore|forget|disregard|cancel|drop)\s+(?P<what>that|this|it|the\s+above"
+    r"|all\s+(?:of\s+)?(?:that|this|the\s+above)|everything(?:\s+above)?|what\s+i\s+(?:said|wrote|sent)"
+    r"|my\s+(?:last|previous|earlier)(?:\s+(?:message|msg|note|text|email|update))?)\b"
+    r"(?P<last>\s+last\s+(?:bit|part|one|point|line|item))?)"
+    r"|\b(?:wrong\s+(?:site|job|project|chat|group|thread|person|channel)|please\s+disregard"
+    r"|disregard(?:\s+(?:that|this|the\s+above))?\s*$|sent\s+(?:that\s+|this\s+)?by\s+mistake)"
+)
+"""A clause taking back what the message said before it."""
+_ABOUT = re.compile(r"\babout\s+(?:the\s+)?")
+_ALL = ("all", "every", "the above", "my ", "what ")
+
+
+@dataclass(frozen=True, slots=True)
+class Retraction:
+    """What a clause takes back: ``reach`` is "last" (the clause before), "all" (all said
+    before) or "near" (the sentence before and this one); ``about`` is where the words
+    naming what is taken back start, if said ("ignore what I said *about* the drilling")."""
+
+    reach: str
+    about: int | None
+    at: int
+    """Where the taking back is said in the clause (an amount after it corrects instead)."""
+
+
+def unreal(clause: str) -> bool:
+    """The clause supposes, floats or recalls a change rather than stating one."""
+    return bool(_POSSIBLE.search(clause) or _PROPOSED.search(clause))
+
+
+def undecided(sentence: str) -> bool:
+    """The sentence says its content is still open."""
+    return bool(_UNDECIDED.search(sentence))
+
+
+def retracts(clause: str) -> Retraction | None:
+    """What the clause takes back of what came before, if anything."""
+    m = _RETRACTS.search(clause)
+    if m is None:
+        return None
+    about = _ABOUT.search(clause, m.end())
+    what = m.group("what") or ""
+    reach = "last" if m.group("last") else "all" if what.startswith(_ALL) else "near"
+    return Retraction(reach, None if about is None else about.end(), m.start())

@@ -1,0 +1,106 @@
+"""Modality: a change stated only as possible, proposed, asked, past or taken back is none.
+
+Sentences of our own (none from a corpus), each with the exact changes it states: negations
+next to the change, conditionals and possibility ("if", "in case", "might", "could take",
+"worst case"), questions, proposals ("I suggest", "how about", "we could", "to be
+discussed"), plans that were ("was supposed to", "originally"), and retractions ("never
+mind", "ignore that last bit", "disregard my previous message", "wrong site"). Controls
+check that a polite request, a concessive "even if", a correction with a new amount and a
+change said after a retraction still count.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from nl_catalogues import case_study
+from nl_changes import dep, dur, shift
+
+from sitetwin.bench.narratives.messages import paper_keys
+from sitetwin.changes import Change
+from sitetwin.nl import interpret
+
+NONE: list[Change] = []
+CASES: list[tuple[str, list[Change]]] = [
+    # negation
+    ("the painting is not delayed, it starts on time", NONE),
+    ("wiring won't take any longer than planned", NONE),
+    ("no delay on the window frames today", NONE),
+    ("the sprayer isn't down, it was just charging", NONE),
+    ("drilling never needed 2 hours, the 30 minutes stand", NONE),
+    ("the inspection doesn't have to wait for the painting", NONE),
+    ("nothing is pushed today, the wiring stays where it is", NONE),
+    # conditionals / hypotheticals
+    ("if the frames are late we'll have to push glazing by an hour", NONE),
+    ("in case the sprayer breaks down, painting would slip 2 hours", NONE),
+    ("should the delivery be late, the duct install might take 3 hours", NONE),
+    ("the wiring might take 3 hours, not sure yet", NONE),
+    ("we may need to delay the painting by an hour, I'll confirm later", NONE),
+    ("painting would be 2 hours longer if it rains", NONE),
+    ("assuming the crane is free, the window install could start 1 hour earlier", NONE),
+    ("the camera robot could be down tomorrow, we will see", NONE),
+    ("worst case the drilling takes 2 hours", NONE),
+    # questions
+    ("can the wiring be done in 1.5 hours?", NONE),
+    ("is the painting delayed by an hour?", NONE),
+    ("will the inspection be pushed to hour 6?", NONE),
+    ("does the duct install have to wait for the framing?", NONE),
+    # proposals not decided
+    ("can we push the painting by an hour?", NONE),
+    ("what if we moved the inspection 2 hours later?", NONE),
+    ("I suggest delaying the wiring by an hour, thoughts?", NONE),
+    ("how about letting the drilling take 1 hour", NONE),
+    ("proposal: shift the window install 30 min later - to be discussed", NONE),
+    ("maybe we should give the painting an extra hour, let's decide tomorrow", NONE),
+    # reported past plans / quotes
+    ("yesterday's plan had the wiring at 3 hours but that's no longer the case", NONE),
+    ("last week the painting was delayed by 2 hours, today it's fine", NONE),
+    ("originally the drilling was supposed to take 1 hour", NONE),
+    # retractions
+    ("the wiring takes 3 hours. scrap that, it's 2h as planned", NONE),
+    ("painting delayed by an hour. never mind, it's on time after all", NONE),
+    ("ignore what I said about the drilling, it's 30 min as planned", NONE),
+    ("forget my last message about the inspection delay", NONE),
+    ("the painting is back to the original plan", NONE),
+    ("wiring pushed 2 hours - sorry, wrong site, disregard", NONE),
+    ("cancel the delay on the window frames, they arrived", NONE),
+    # permissions for overlaps never forbidden / neutral statements
+    ("the drilling and the wiring can happen at the same time, no problem", NONE),
+    ("it's fine if painting and inspection overlap", NONE),
+    ("everything's on schedule, no changes", NONE),
+    ("just confirming the wiring still takes 2 hours", NONE),
+    ("as planned, the painting starts after the wiring", NONE),
+    # positive controls: still changes
+    ("the wiring is delayed by 2 hours, not 1", [shift("T12", 2)]),
+    ("the painting will take 2 hours, I'm sure", [dur("T13", 2)]),
+    ("if I'm honest, the drilling takes 1 hour now", [dur("T6", 1)]),
+    ("painting delayed by an hour. scrap that, 2 hours", [shift("T13", 2)]),
+    ("we can't start the painting until the inspection is done", [dep("T14", "T13")]),
+    ("the drilling could take 2 hours, hard to say", NONE),
+    ("could you push the painting back by an hour please", [shift("T13", 1)]),
+    (
+        "the painting takes 2 hours. the wiring is delayed an hour. ignore that last bit",
+        [dur("T13", 2)],
+    ),
+    (
+        "the wiring is delayed by an hour.\n"
+        "disregard my previous message, the wiring takes 3 hours",
+        [dur("T12", 3)],
+    ),
+    (
+        "wiring delayed 1 hour, painting takes 2 hours. forget everything above, sent by mistake",
+        NONE,
+    ),
+    ("the duct install was planned to take 2 hours, and it still does", NONE),
+    ("even if it rains, the painting takes 2 hours now", [dur("T13", 2)]),
+    ("we could run the drilling and the wiring at the same time", NONE),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), CASES)
+def test_modality(text: str, expected: list[Change]) -> None:
+    project = case_study()
+    result = interpret(text, project)
+    got = Counter(paper_keys(result.change_list, project))
+    assert got == Counter(paper_keys(expected, project)), (result.change_list, result.questions)
