@@ -16,6 +16,14 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|completed|in|installed|out\s+of\s+the\s+way)\s+first\b)"
         ),
     ),
+    # "the painting needs the inspection finished": done, with nothing after (not "by hour 4")
+    Spec(
+        DEP,
+        pattern(
+            r"\b(?:needs?|requires?)\b(?!\s+to\b)(?=(?:\s+[a-z0-9'-]+){1,8}?\s+(?:done|finished"
+            r"|completed|complete|in\s+place|out\s+of\s+the\s+way)(?:\s+first)?\s*(?:$|[,;.!]))"
+        ),
+    ),
     Spec(
         DEP,
         pattern(
@@ -212,6 +220,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
         CON,
         pattern(
             r"\bkeep\b(?=[^;.]{0,60}?\b(?:away\s+from|clear\s+of|apart\s+from|well\s+away)\b)"
+            r"|\b(?:kept|keep|run|done|scheduled)\s+(?:separate|separately|apart)\b"
             r"|\bone\s+at\s+a\s+time\b|\b(?:never|not)\s+both\b(?=\s*(?:$|[.;,!)]))"
         ),
     ),

@@ -151,6 +151,31 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
         sign=-1,
     ),
+    # "gonna be more like three hours", "we're looking at 3 hours for the wiring"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:more\s+like|closer\s+to|nearer\s+to|looking\s+(?:like|at))\s+§H(?P<v>§D)"
+            r"(?!\s+(?:late|later|early|earlier|behind|ahead|delay|longer|more|extra))"
+        ),
+    ),
+    # "extend the painting by an hour", "the wiring was extended by 30 min"
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\b(?:extend|extends|extended|extending|lengthen|lengthens|lengthened|prolong"
+            r"|prolongs|prolonged)\s+(?:(?!by\b|and\b)[a-z0-9' .-]{1,60}?\s+)?by\s+(?:an?\s+)?"
+            r"(?:extra\s+|additional\s+|further\s+|another\s+)?§H(?P<v>§D)"
+        ),
+    ),
+    Spec(
+        Kind.DURATION_DELTA,
+        pattern(
+            r"\b(?:shorten|shortens|shortened|shortening|reduce|reduces|reduced|reducing|trim"
+            r"|trimmed)\s+(?:(?!by\b|and\b|to\b)[a-z0-9' .-]{1,60}?\s+)?by\s+§H(?P<v>§D)"
+        ),
+        sign=-1,
+    ),
     Spec(
         Kind.DURATION_FACTOR,
         pattern(
@@ -191,7 +216,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed(?:\s+back|\s+out)?|set\s+back"
             r"|held\s+up|held\s+back|put\s+back|deferred|behind(?:\s+schedule)?|slipped|slips"
-            r"|slip|moved\s+back|starts?\s+later|starting\s+later)\s+(?:(?:by|for|of)\s+)?§H"
+            r"|slip|slid|slides|slide|sliding|moved\s+back|starts?\s+later|starting\s+later)\s+"
+            r"(?:(?:by|for|of)\s+)?§H"
             r"(?P<v>§D)"
         ),
     ),
@@ -225,9 +251,9 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"\b(?:delay|delays|delayed|delaying|postpone|postpones|postponed|postponing|push"
-            r"|pushes|pushed|pushing|shift|shifts|shifted|shifting)\s+"
+            r"|pushes|pushed|pushing|shift|shifts|shifted|shifting|bump|bumps|bumped|bumping)\s+"
             r"(?:(?!by\b|and\b)[a-z0-9' .-]){1,60}?\s+"  # "delayed by 90 min and X by 1 h"
-            r"(?:(?:back\s+|later\s+)?by|back|later)\s+§H(?P<v>§D)"
+            r"(?:(?:(?:back|later|out)\s+)?by\s+|(?:back|later|out)\s+)?§H(?P<v>§D)"
         ),
     ),
     # "can't be on site until 45 minutes past the original time", "one hour after the slot"
@@ -313,6 +339,14 @@ TIME_SPECS: tuple[Spec, ...] = (
     # "new ETA for the glass is hour 3": it can start no earlier
     Spec(E, pattern(r"\beta\b[^;.]{0,40}?\b(?:is|now|at|of|to|=|:)\s*(?P<v>§TP)")),
     Spec(E, pattern(r"\bwait(?:s|ing)?\s+(?:until|till|til)\s+(?P<v>§TP)")),
+    # "hold the painting until hour 5", "park the inspection till hour 3": not before then
+    Spec(
+        E,
+        pattern(
+            r"\b(?:hold|holds|holding|park|parks|parked|pause|pauses|paused|hold\s+off(?:\s+on)?)\s+"
+            r"(?:[a-z0-9.'-]+\s+){0,5}?(?:off\s+|back\s+)?(?:until|till|til)\s+(?P<v>§TP)"
+        ),
+    ),
     Spec(
         DL,
         pattern(

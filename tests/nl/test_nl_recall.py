@@ -1,0 +1,147 @@
+"""Recall: each change kind in phrasings of our own, as foremen, planners, emails and voice
+transcripts put them (none from a corpus), each with the exact changes it states.
+
+Lengths ("now 3h", "instead of", "extend by", "needs an extra", "more like three hours"),
+shifts ("pushed", "slipped", "bumped back", "slid", "brought forward", "starts late"),
+orders ("has to wait for", "Y before X", "don't start X till Y is done", "X needs Y
+finished"), clashes ("not at the same time", "can't overlap", "keep apart", "kept
+separate", "one at a time"), deadlines ("no later than", "latest by"), earliest starts
+("not before", "from hour 3", "hold X until hour 5") and robots down, up, more or fewer.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from nl_catalogues import case_study
+from nl_changes import conflict, count, dep, dur, shift, undep
+
+from sitetwin.bench.narratives.messages import paper_keys
+from sitetwin.changes import Change, RobotDown, RobotUp, SetDeadline, SetEarliestStart
+from sitetwin.nl import interpret
+
+
+def dl(task: str, hours: float) -> SetDeadline:
+    return SetDeadline(task=task, hours=hours)
+
+
+def es(task: str, hours: float) -> SetEarliestStart:
+    return SetEarliestStart(task=task, hours=hours)
+
+
+CASES: list[tuple[str, list[Change]]] = [
+    # durations
+    ("wiring is now 3h", [dur("T12", 3)]),
+    ("the drilling takes 2 hours instead of 30 minutes", [dur("T6", 2)]),
+    ("extend the painting by an hour", [dur("T13", 2)]),
+    ("the duct framing needs an extra hour", [dur("T10", 3)]),
+    ("painting will need another 30 minutes", [dur("T13", 1.5)]),
+    ("the inspection only needs 15 minutes today", [dur("T14", 0.25)]),
+    ("wiring's gonna run about an hour over", [dur("T12", 3)]),
+    ("add 45 min to the drilling", [dur("T6", 1.25)]),
+    ("the HVAC duct install will be done in an hour and a half", [dur("T11", 1.5)]),
+    ("cut the painting down to 45 minutes", [dur("T13", 0.75)]),
+    ("the wiring job has grown to 4 hours", [dur("T12", 4)]),
+    ("drilling's going to be twice as long", [dur("T6", 1)]),
+    ("allow 3 hours for the duct framing", [dur("T10", 3)]),
+    ("the painting is a 2 hour job now", [dur("T13", 2)]),
+    # shifts
+    ("painting pushed by an hour", [shift("T13", 1)]),
+    ("the wiring slipped 2 hours", [shift("T12", 2)]),
+    ("bump the inspection back an hour", [shift("T14", 1)]),
+    ("the drilling has been moved back 30 minutes", [shift("T6", 0.5)]),
+    ("bring the inspection forward by an hour", [shift("T14", -1)]),
+    ("the painting is postponed by 2 hours", [shift("T13", 2)]),
+    ("the wiring starts an hour late", [shift("T12", 1)]),
+    ("duct framing will kick off 90 minutes later than planned", [shift("T10", 1.5)]),
+    ("the inspection got pulled forward half an hour", [shift("T14", -0.5)]),
+    ("delay the drilling 45 mins", [shift("T6", 0.75)]),
+    ("the painting crew is running 2 hours behind", [shift("T13", 2)]),
+    ("push the HVAC duct install out by an hour", [shift("T11", 1)]),
+    # dependencies
+    ("the painting has to wait for the inspection", [dep("T14", "T13")]),
+    ("inspection before painting", [dep("T14", "T13")]),
+    ("don't start the painting till the inspection is done", [dep("T14", "T13")]),
+    ("the painting needs the inspection finished", [dep("T14", "T13")]),
+    ("the inspection must come before the drilling", [dep("T14", "T6")]),
+    ("only start the wiring once the inspection is complete", [dep("T14", "T12")]),
+    ("the drilling can't begin until the inspection has been done", [dep("T14", "T6")]),
+    ("do the inspection first, then the painting", [dep("T14", "T13")]),
+    ("painting comes after the inspection now", [dep("T14", "T13")]),
+    # conflicts
+    ("painting and inspection not at the same time", [conflict("T13", "T14")]),
+    ("the drilling and the inspection can't overlap", [conflict("T6", "T14")]),
+    ("keep the painting and the inspection apart", [conflict("T13", "T14")]),
+    ("drilling and wiring one at a time please", [conflict("T6", "T12")]),
+    ("no painting while the inspection is going on", [conflict("T13", "T14")]),
+    ("the inspection and the drilling must not run together", [conflict("T6", "T14")]),
+    ("don't let the painting overlap with the inspection", [conflict("T13", "T14")]),
+    # deadlines
+    ("the inspection must be done by hour 4", [dl("T14", 4)]),
+    ("painting finished no later than hour 6", [dl("T13", 6)]),
+    ("wiring latest by hour 5", [dl("T12", 5)]),
+    ("we need the drilling wrapped up by hour 2", [dl("T6", 2)]),
+    ("the inspection has to be complete before hour 3", [dl("T14", 3)]),
+    ("the painting deadline is hour 7", [dl("T13", 7)]),
+    # earliest starts
+    ("the inspection not before hour 3", [es("T14", 3)]),
+    ("painting no earlier than hour 4", [es("T13", 4)]),
+    ("the wiring can start from hour 3", [es("T12", 3)]),
+    ("the inspection can't start until hour 2", [es("T14", 2)]),
+    ("hold the painting until hour 5", [es("T13", 5)]),
+    ("the drilling starts at hour 1 at the earliest", [es("T6", 1)]),
+    # robots
+    ("the sprayer is out of action", [RobotDown(robot="R6-1")]),
+    ("the inspection robot has died", [RobotDown(robot="R7-1")]),
+    ("sprayer's back up and running", [RobotUp(robot="R6-1")]),
+    ("the camera robot is working again", [RobotUp(robot="R7-1")]),
+    ("we lost one of the cargo robots", [count("R1", -1)]),
+    ("we got another cargo robot", [count("R1", 1)]),
+    ("two more cargo robots arrive today", [count("R1", 2)]),
+    ("the suction arm is broken", [RobotDown(robot="R3-1")]),
+    ("one cargo bot fewer today", [count("R1", -1)]),
+    ("the sprayer is fixed", [RobotUp(robot="R6-1")]),
+    ("so yeah the wiring's gonna be more like three hours", [dur("T12", 3)]),
+    ("Hi all, quick one: painting now 90 mins.", [dur("T13", 1.5)]),
+    ("drilling went from 30 min to an hour", [dur("T6", 1)]),
+    ("the duct framing will overrun by 30 minutes", [dur("T10", 2.5)]),
+    ("inspection: 45 min (was 30)", [dur("T14", 0.75)]),
+    ("the wiring will take an extra hour on top", [dur("T12", 3)]),
+    ("painting is looking like 2 hours rather than 1", [dur("T13", 2)]),
+    ("the inspection got moved to hour 4", [es("T14", 4)]),
+    ("wiring is running an hour late this morning", [shift("T12", 1)]),
+    ("we're an hour behind on the painting", [shift("T13", 1)]),
+    ("the drilling will now start 2 hours later", [shift("T6", 2)]),
+    ("painting to start half an hour early", [shift("T13", -0.5)]),
+    ("the inspection slid by an hour", [shift("T14", 1)]),
+    ("the painting is on hold until hour 4", [es("T13", 4)]),
+    ("the wiring can't go ahead before the inspection", [dep("T14", "T12")]),
+    ("painting only after the inspection", [dep("T14", "T13")]),
+    ("make sure the inspection happens before the painting", [dep("T14", "T13")]),
+    ("the painting has to follow the inspection", [dep("T14", "T13")]),
+    ("the conduit install is no longer waiting on the drilling", [undep("T6", "T7")]),
+    ("the painting and the inspection need to be kept separate", [conflict("T13", "T14")]),
+    ("never run painting and inspection together", [conflict("T13", "T14")]),
+    ("painting and the inspection can now overlap", []),  # never forbidden: nothing to lift
+    ("the inspection has a hard deadline of hour 5", [dl("T14", 5)]),
+    ("painting needs to be finished before hour 6", [dl("T13", 6)]),
+    ("the client wants the inspection wrapped by hour 3", [dl("T14", 3)]),
+    ("the inspection can't happen before hour 2", [es("T14", 2)]),
+    ("earliest we can start the painting is hour 3", [es("T13", 3)]),
+    ("the sprayer's broken down", [RobotDown(robot="R6-1")]),
+    ("sprayer is kaput", [RobotDown(robot="R6-1")]),
+    ("the camera bot is offline", [RobotDown(robot="R7-1")]),
+    ("the inspection robot is up again", [RobotUp(robot="R7-1")]),
+    ("one of the two cargo robots has gone for service", [count("R1", -1)]),
+    ("we've hired an extra sprayer", [count("R6", 1)]),
+    ("we're down a cargo robot today", [count("R1", -1)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), CASES)
+def test_recall(text: str, expected: list[Change]) -> None:
+    project = case_study()
+    result = interpret(text, project)
+    got = Counter(paper_keys(result.change_list, project))
+    assert got == Counter(paper_keys(expected, project)), (result.change_list, result.questions)
