@@ -15,13 +15,23 @@ from collections import Counter
 
 import pytest
 from nl_catalogues import case_study
-from nl_changes import dep, dur, shift
+from nl_changes import conflict, dep, dur, shift
 
 from sitetwin.bench.narratives.messages import paper_keys
-from sitetwin.changes import Change
+from sitetwin.changes import Change, RobotDown, SetDeadline, SetEarliestStart
 from sitetwin.nl import interpret
 
 NONE: list[Change] = []
+
+
+def dl(task: str, hours: float) -> SetDeadline:
+    return SetDeadline(task=task, hours=hours)
+
+
+def es(task: str, hours: float) -> SetEarliestStart:
+    return SetEarliestStart(task=task, hours=hours)
+
+
 CASES: list[tuple[str, list[Change]]] = [
     # negation
     ("the painting is not delayed, it starts on time", NONE),
@@ -104,3 +114,66 @@ def test_modality(text: str, expected: list[Change]) -> None:
     result = interpret(text, project)
     got = Counter(paper_keys(result.change_list, project))
     assert got == Counter(paper_keys(expected, project)), (result.change_list, result.questions)
+
+
+MIXED: list[tuple[str, list[Change]]] = [
+    (
+        "Morning. Painting won't be delayed after all, but the wiring will take 3 hours.",
+        [dur("T12", 3)],
+    ),
+    (
+        "If the sprayer holds up we're fine. It's the camera robot that's down.",
+        [RobotDown(robot="R7-1")],
+    ),
+    ("Quick update - no changes to painting. Drilling now needs 45 minutes.", [dur("T6", 0.75)]),
+    ("We talked about delaying the wiring but decided against it.", NONE),
+    ("Would it help to push the inspection? Probably not, leave it.", NONE),
+    ("the wiring was going to be delayed, but the electrician turned up on time", NONE),
+    ("I thought the drilling would take an hour but it's fine at 30 min", NONE),
+    ("Don't worry about the painting, it's still 1 hour.", NONE),
+    ("The painting might slip, the wiring definitely takes 3 hours.", [dur("T12", 3)]),
+    ("no need to wait for the inspection before painting", NONE),
+    ("The sprayer is not broken, just low on paint.", NONE),
+    ("Plan B if it rains: paint later. For now, the inspection moves to hour 3.", [es("T14", 3)]),
+    ("I'd like to suggest we bring the inspection forward. Thoughts?", NONE),
+    ("Decision from the meeting: the painting is pushed by 2 hours.", [shift("T13", 2)]),
+    ("Confirmed: duct framing takes 3 hours.", [dur("T10", 3)]),
+    ("We were told the wiring might need 3 hours; it's now confirmed at 3 hours.", [dur("T12", 3)]),
+    ("The drilling will be 2 hours, not 1 as I said earlier.", [dur("T6", 2)]),
+    ("Any chance the painting could start an hour earlier?", NONE),
+    ("Painting delayed 1h. Actually make that 90 min.", [shift("T13", 1.5)]),
+    ("Electrician called: wiring done in 90 min instead of 2 hours.", [dur("T12", 1.5)]),
+    ("The sprayer went down at 9 but it's back up now.", NONE),
+    ("the camera robot is down, not the sprayer", [RobotDown(robot="R7-1")]),
+    ("Nobody said the inspection had to wait for the painting.", NONE),
+    ("Worst case we lose a cargo robot tomorrow.", NONE),
+    ("The inspection has to be done by hour 4, the client was clear.", [dl("T14", 4)]),
+    (
+        "Hi team, painting will start 30 minutes late because the paint arrived late.",
+        [shift("T13", 0.5)],
+    ),
+    ("Dave says the framing needs another hour. Not sure if he's right, will check.", NONE),
+    ("The painting crew can't begin before hour 2.", [es("T13", 2)]),
+]
+"""Whole messages mixing a change with what is only denied, supposed or left open."""
+NOT_YET: list[tuple[str, list[Change]]] = [
+    ("The inspection isn't moving. The drilling is, by an hour.", [shift("T6", 1)]),
+    (
+        "Someone asked whether the painting could overlap the inspection. "
+        "Answer: no, keep them apart.",
+        [conflict("T13", "T14")],
+    ),
+]
+"""Known misses: a verb left out after its subject ("The drilling is, by an hour") and a
+pronoun for two tasks named in a skipped sentence ("keep them apart")."""
+
+
+@pytest.mark.parametrize(("text", "expected"), MIXED)
+def test_mixed_messages(text: str, expected: list[Change]) -> None:
+    test_modality(text, expected)
+
+
+@pytest.mark.xfail(strict=True, reason="not read right yet")
+@pytest.mark.parametrize(("text", "expected"), NOT_YET)
+def test_not_yet(text: str, expected: list[Change]) -> None:
+    test_modality(text, expected)

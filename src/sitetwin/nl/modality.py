@@ -28,11 +28,16 @@ _PROPOSED = re.compile(
     r"\b(?:i\s+(?:would\s+)?(?:suggest|propose|recommend)|(?:my\s+)?(?:suggestion|proposal)\s*:"
     r"|how\s+about|what\s+about|maybe\s+we\s+(?:should|could|can)|perhaps\s+we\s+(?:should|could)"
     r"|we\s+could|shall\s+we|should\s+we|why\s+don't\s+we|(?:thinking|thought)\s+(?:about|of)"
-    r"|option\s+(?:is|would\s+be)|one\s+option)\b"
+    r"|option\s+(?:is|would\s+be)|one\s+option"
+    r"|^(?:there's\s+|there\s+is\s+)?no\s+(?:need|reason)\s+to|(?:nobody|no\s+one|noone)\s+(?:said"
+    r"|says|asked|told\s+(?:me|us))|decided\s+against|talked\s+about)\b"
 )
-"""Put forward, not decided: "I suggest delaying ...", "how about letting ...", "we could"."""
+"""Put forward or denied, not decided: "I suggest delaying ...", "how about letting ...",
+"we could", "no need to wait for ...", "nobody said ... had to wait"."""
 _UNDECIDED = re.compile(
-    r"\b(?:not\s+sure\s+yet|tb[cd]|to\s+be\s+(?:discussed|confirmed|decided|agreed)"
+    r"\b(?:not\s+sure\s+(?:yet|if|whether|about)|(?:will|i'll|we'll)\s+(?:double-?)?check(?=\s*(?:$|[.,;!]|\s+(?:and|later|tomorrow"
+    r"|back|again)\b))"
+    r"|unconfirmed|tb[cd]|to\s+be\s+(?:discussed|confirmed|decided|agreed)"
     r"|(?:not|nothing)\s+(?:is\s+|yet\s+|been\s+)*(?:decided|confirmed|final|agreed)"
     r"|hard\s+to\s+say|we(?:'ll|\s+will)\s+see|let's\s+(?:decide|discuss|talk)|up\s+for\s+discussion|for\s+discussion|thoughts\s*\?"
     r"|what\s+do\s+you\s+(?:think|reckon)|any\s+objections|decide\s+(?:tomorrow|later)"

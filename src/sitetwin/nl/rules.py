@@ -587,6 +587,8 @@ class _Reader:
         views = [self._view(c, c.sentence in asking) for c in clauses]
         views = self._unrejected(views)
         open_ = {c.sentence for c in clauses if undecided(c.text)}
+        naming = {v.clause.sentence for v in views if v.tasks or v.robots or v.cues}
+        open_ |= {n - 1 for n in open_ - naming}  # "... another hour. Not sure he's right."
         views = [replace(v, skipped=True) if v.clause.sentence in open_ else v for v in views]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
@@ -1297,12 +1299,25 @@ class _Reader:
         supposed = not request and bool(_HYPOTHETICAL.search(_POLITE_IF.sub(" ", body)))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
         skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
-        skipped = skipped or (  # "might take 3 h"; not "appreciated if it could be done by 3"
-            unreal(body) and not (request or _POLITE.search(body) or _CORRECTION.search(body))
-        )
+        if unreal(body) and not (request or _POLITE.search(body) or _CORRECTION.search(body)):
+            real = [c for c in cues if not self._unreal_at(clause, c, tasks)]
+            skipped = skipped or not real  # "might take 3 h"; not "appreciated if ... could"
+            cues = real  # "painting might slip, the wiring definitely takes 3 hours"
         off = _CALLED_OFF.search(body)
         skipped = skipped or bool(off and not _OR_ELSE.search(body, 0, off.start()))
         return _ClauseView(clause, tasks, robots, cues, skipped)
+
+    def _unreal_at(self, clause: Clause, cue: Cue, tasks: list[TaskMention]) -> bool:
+        """The cue is only possible, proposed or denied (``modality``): a marker in its own
+        piece of the clause, or in an earlier piece that names no task of its own ("worst
+        case, ...", "Proposal: ..."); "painting might slip, the wiring takes 3 h" states one."""
+        pieces = _pieces(self.text, clause.start, cue.end)
+        *before, own = pieces
+        if unreal(self.text[own[0] : own[1]]):
+            return True
+        return any(
+            unreal(self.text[a:b]) and not any(a <= m.start < b for m in tasks) for a, b in before
+        )
 
     def _per_item(self, cue: Cue) -> bool:
         """ "20 holes, each takes 2 minutes", "3 min per window": not the task's length."""
