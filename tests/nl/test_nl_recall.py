@@ -138,6 +138,43 @@ CASES: list[tuple[str, list[Change]]] = [
     ("we're down a cargo robot today", [count("R1", -1)]),
 ]
 
+SPOKEN: list[tuple[str, list[Change]]] = [
+    ("uh so the painting, it's gonna take like two and a half hours", [dur("T13", 2.5)]),
+    ("wiring 1h15 now", [dur("T12", 1.25)]),
+    ("the drilling's taking longer, call it an hour", [dur("T6", 1)]),
+    ("inspection is going to be quicker, 20 mins", [dur("T14", 1 / 3)]),
+    ("the duct install is gonna need three hours not two", [dur("T11", 3)]),
+    ("we're now at 3 cargo robots", [count("R1", 1)]),
+    ("we only have one cargo robot today", [count("R1", -1)]),
+    ("the second cargo robot is off for maintenance", [count("R1", -1)]),
+    ("sprayer back online", [RobotUp(robot="R6-1")]),
+    ("the painting will be starting 40 minutes behind schedule", [shift("T13", 2 / 3)]),
+    ("can't do the inspection till hour 3 at the earliest", [es("T14", 3)]),
+    ("the inspection must be wrapped up no later than hour 5", [dl("T14", 5)]),
+    ("drilling first, then the wiring", [dep("T6", "T12")]),
+    ("the painting can't run alongside the inspection", [conflict("T13", "T14")]),
+    ("the inspection needs to happen before the drilling starts", [dep("T14", "T6")]),
+    ("the wiring's been put back by an hour", [shift("T12", 1)]),
+    ("the painting is late by 20 minutes", [shift("T13", 1 / 3)]),
+    ("the inspection's been brought forward an hour", [shift("T14", -1)]),
+    ("please set the painting deadline to hour 8", [dl("T13", 8)]),
+    ("the drilling is expected to run 15 minutes over", [dur("T6", 0.75)]),
+    ("sprayer's out till further notice", [RobotDown(robot="R6-1")]),
+    ("the camera robot is in the shop", [RobotDown(robot="R7-1")]),
+    ("the HVAC duct install can only begin after hour 4", [es("T11", 4)]),
+    ("painting takes 2 hrs, inspection 45 mins", [dur("T13", 2), dur("T14", 0.75)]),
+    ("the painting starts an hour later and takes 2 hours", [shift("T13", 1), dur("T13", 2)]),
+    (
+        "both the painting and the inspection are delayed by an hour",
+        [shift("T13", 1), shift("T14", 1)],
+    ),
+    ("the wiring is no longer needed before the painting", [undep("T12", "T13")]),
+    ("the painting doesn't depend on the wiring any more", [undep("T12", "T13")]),
+    ("the electrician's van broke down so the wiring starts 2h late", [shift("T12", 2)]),
+]
+"""Voice and chat: fillers, "1h15", "call it an hour", totals ("we're now at 3"), two
+changes in one line, an order or a robot said in passing."""
+
 
 @pytest.mark.parametrize(("text", "expected"), CASES)
 def test_recall(text: str, expected: list[Change]) -> None:
@@ -145,3 +182,8 @@ def test_recall(text: str, expected: list[Change]) -> None:
     result = interpret(text, project)
     got = Counter(paper_keys(result.change_list, project))
     assert got == Counter(paper_keys(expected, project)), (result.change_list, result.questions)
+
+
+@pytest.mark.parametrize(("text", "expected"), SPOKEN)
+def test_spoken_and_chat(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)

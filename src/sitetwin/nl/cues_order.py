@@ -143,6 +143,15 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
         pred_first=True,
     ),
+    # "the wiring is no longer needed before the painting", "isn't required ahead of"
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\b(?:(?:is|are)\s+no\s+longer|(?:isn't|aren't|is\s+not|are\s+not)(?:\s+any\s+longer)?)"
+            r"\s+(?:needed|required|necessary)\s+(?:before|ahead\s+of|prior\s+to|first)\b"
+        ),
+        pred_first=True,
+    ),
     Spec(
         Kind.DEP_REMOVE,
         pattern(r"\b(?:is|are)\s+(?:now\s+)?(?:independent|decoupled)\s+(?:of|from)\b"),

@@ -27,6 +27,7 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|under\s+(?:maintenance|repair)|needs?\s+(?:a\s+)?(?:repairs?|fixing|servicing"
             r"|maintenance|a\s+service)|(?:is|are)\s+(?:both\s+|all\s+)?(?:charging|recharging)"
             r"|(?:in|out)\s+for\s+(?:repairs?|maintenance|service|servicing)"
+            r"|in\s+the\s+(?:shop|workshop|garage)\b"
             r"|being\s+(?:repaired|serviced|fixed|maintained)"
             r"|not\s+(?:working|functioning|operational|running|responding)"
             r"|stopped\s+(?:working|responding)|(?:isn't|aren't)\s+(?:working|functioning|responding)"
@@ -88,7 +89,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:(?:are|is|we're|we\s+are)\s+)?down\s+to\b"
             r"|\b(?:now\s+have|have\s+now|now\s+got|there\s+are\s+now|now\s+there\s+are"
-            r"|now\s+we\s+have|(?<=\bnow\s)we\s+have)\b"
+            r"|now\s+we\s+have|(?<=\bnow\s)we\s+have|(?:we're|we\s+are)\s+(?:now\s+)?(?:at|up\s+to)"
+            r"|(?:we|i)\s+only\s+(?:have|got)|(?:we've|we\s+have)\s+only\s+got)\b"
             r"(?=\s+(?:only\s+)?\S+\s+\S)"
             r"|\bonly\b(?=\s+\S+(?:\s+\S+){0,4}?\s+(?:left|remaining|remain|remains|working"
             r"|available|running)\b)"
