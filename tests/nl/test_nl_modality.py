@@ -167,6 +167,36 @@ NOT_YET: list[tuple[str, list[Change]]] = [
 """Known misses: a verb left out after its subject ("The drilling is, by an hour") and a
 pronoun for two tasks named in a skipped sentence ("keep them apart")."""
 
+QUIET: list[tuple[str, list[Change]]] = [
+    ("it's fine for the drilling and the wiring to run together", NONE),
+    ("the painting took an hour, as planned", NONE),
+    ("wiring on track, 2 hours as scheduled", NONE),
+    ("next week the painting will take 3 hours on the other block", NONE),
+    ("on the other block the drilling took 2 hours", NONE),
+    ("thanks everyone, good progress today", NONE),
+    ("the inspection went ahead at the planned time", NONE),
+    ("no robots down today, all seven running", NONE),
+    ("is the sprayer down?", NONE),
+    ("did anyone say the wiring was delayed?", NONE),
+    ("the painting can go ahead in parallel with the inspection, as always", NONE),
+    ("the drilling wasn't delayed in the end", NONE),
+    ("no need to push the painting, we caught up", NONE),
+    ("let me know if the wiring needs more time", NONE),
+    ("the electrician wondered whether the wiring could be done in 90 minutes", NONE),
+    ("if it's no trouble, please push the inspection back an hour", [shift("T14", 1)]),
+    ("we don't expect any delay on the painting", NONE),
+    ("we had planned to delay the wiring, but that's off now", NONE),
+    ("the painting delay I mentioned yesterday is resolved", NONE),
+    ("we were going to add a cargo robot but the rental fell through", NONE),
+    ("the sprayer was down earlier but it's fixed now", NONE),
+    ("I asked if the drilling could start an hour early, still waiting to hear", NONE),
+    ("hopefully the wiring won't take longer than 2 hours", NONE),
+    ("the inspection will probably not need to be moved", NONE),
+    ("forecast says rain, so painting may be delayed", NONE),
+]
+"""Messages that change nothing: as planned, elsewhere or another week, asked, hoped,
+planned once and dropped, permitted when never forbidden (and one polite request that does)."""
+
 
 @pytest.mark.parametrize(("text", "expected"), MIXED)
 def test_mixed_messages(text: str, expected: list[Change]) -> None:
@@ -176,4 +206,9 @@ def test_mixed_messages(text: str, expected: list[Change]) -> None:
 @pytest.mark.xfail(strict=True, reason="not read right yet")
 @pytest.mark.parametrize(("text", "expected"), NOT_YET)
 def test_not_yet(text: str, expected: list[Change]) -> None:
+    test_modality(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), QUIET)
+def test_quiet_messages(text: str, expected: list[Change]) -> None:
     test_modality(text, expected)

@@ -19,11 +19,19 @@ _POSSIBLE = re.compile(
     r"\b(?:might|may\s+(?:need|have|be|well|take|slip|end\s+up|also)|worst\s+case|best\s+case"
     r"|potentially"
     r"|(?:is|are|was|were)\s+(?:supposed|meant)\s+to|(?<!than\s)(?<!as\s)(?:originally|initially)"
-    r"|(?:was|were|had\s+been)\s+(?:planned|scheduled|expected)\s+to)\b"
+    r"|(?:was|were|had\s+been)\s+(?:planned|scheduled|expected)\s+to"
+    r"|(?:was|were)\s+(?:going\s+to|gonna)|(?:had|we'd)\s+planned\s+to)\b"
 )
 """Possibility, or a plan that was: "might take 3 hours", "was supposed to take 1 hour".
 "May run / go ahead" permits (an order or clash lifted) and "could take up to" warns of an
 amount to plan for: both still state something."""
+_ELSEWHERE = re.compile(
+    r"\b(?:next\s+(?:week|month|monday|tuesday|wednesday|thursday|friday|job|project|phase)"
+    r"|(?:on|at)\s+the\s+(?:other|next|previous|last|old)\s+(?:job|site|project|block)"
+    r"|on\s+(?:another|a\s+different)\s+(?:job|site|project|block))\b"
+)
+"""Another time or place than the plan's: "next week", "on the other block" (a site named
+by its own name may be this one: "For the catalogue job: ...")."""
 _PROPOSED = re.compile(
     r"\b(?:i\s+(?:would\s+)?(?:suggest|propose|recommend)|(?:my\s+)?(?:suggestion|proposal)\s*:"
     r"|how\s+about|what\s+about|maybe\s+we\s+(?:should|could|can)|perhaps\s+we\s+(?:should|could)"
@@ -71,8 +79,8 @@ class Retraction:
 
 
 def unreal(clause: str) -> bool:
-    """The clause supposes, floats or recalls a change rather than stating one."""
-    return bool(_POSSIBLE.search(clause) or _PROPOSED.search(clause))
+    """The clause supposes, floats, recalls or places elsewhere a change, not states one."""
+    return bool(_POSSIBLE.search(clause) or _PROPOSED.search(clause) or _ELSEWHERE.search(clause))
 
 
 def undecided(sentence: str) -> bool:

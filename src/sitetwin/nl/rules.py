@@ -120,7 +120,8 @@ _REJECTED = re.compile(
 """A proposal the meeting turned down ("Proposal to add a clash ... - NOT agreed"): what its
 sentence says before this is not a change."""
 _POLITE_IF = re.compile(
-    r"\beven\s+if\b|\bif\s+(?:i'm\s+honest|i\s+am\s+honest|you\s+ask\s+me|poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
+    r"\beven\s+if\b|\bif\s+(?:it's\s+no\s+trouble|it's\s+not\s+too\s+much\s+trouble"
+    r"|you\s+don't\s+mind|that's\s+alright|i'm\s+honest|i\s+am\s+honest|you\s+ask\s+me|poss(?:ible)?|you\s+can|you\s+could|that's\s+ok(?:ay)?|ok(?:ay)?|that\s+works"
     r"|convenient|at\s+all\s+possible)\b"
 )
 """A polite "if" that supposes nothing: "move the inspection earlier if poss"."""
@@ -1361,6 +1362,7 @@ class _Reader:
 
     def _negated(self, cue: Cue, lo: int) -> bool:
         before = _TAKEN_BACK.sub(" ", self.text[lo : cue.start])  # "no sorry, 40 min late"
+        before = before.rsplit(",", 1)[-1]  # "if it's no trouble, please push ...": not negated
         words = before.split()[-3:]
         return bool(_NEGATION.search(" ".join(words)))
 
