@@ -175,6 +175,36 @@ SPOKEN: list[tuple[str, list[Change]]] = [
 """Voice and chat: fillers, "1h15", "call it an hour", totals ("we're now at 3"), two
 changes in one line, an order or a robot said in passing."""
 
+FORMAL: list[tuple[str, list[Change]]] = [
+    (
+        "Please be advised that the wall painting has been rescheduled to commence one hour later.",
+        [shift("T13", 1)],
+    ),
+    ("Kindly note that the revised duration for the wiring is three hours.", [dur("T12", 3)]),
+    ("The site inspection is now estimated at forty-five minutes.", [dur("T14", 0.75)]),
+    ("The duct framing will require an additional hour.", [dur("T10", 3)]),
+    ("We regret to inform you that the sprayer robot is inoperative.", [RobotDown(robot="R6-1")]),
+    ("The inspection must precede the painting.", [dep("T14", "T13")]),
+    ("Painting may only commence subsequent to the inspection.", [dep("T14", "T13")]),
+    ("The painting and the inspection must not coincide.", [conflict("T13", "T14")]),
+    ("The inspection shall be completed prior to hour 4.", [dl("T14", 4)]),
+    ("The painting shall not commence prior to hour 3.", [es("T13", 3)]),
+    ("Wiring has been deferred by ninety minutes.", [shift("T12", 1.5)]),
+    ("The inspection has been expedited by one hour.", [shift("T14", -1)]),
+    ("The drilling duration has been extended to one hour.", [dur("T6", 1)]),
+    ("An additional cargo robot has been allocated to the site.", [count("R1", 1)]),
+    ("One cargo robot has been withdrawn from the site.", [count("R1", -1)]),
+    ("The inspection robot has been restored to service.", [RobotUp(robot="R7-1")]),
+    ("Painting is not to overlap with the inspection.", [conflict("T13", "T14")]),
+    ("The wiring is to be finished by hour 5 at the latest.", [dl("T12", 5)]),
+    ("Drilling is scheduled to begin no earlier than hour 1.", [es("T6", 1)]),
+    ("The painting will be carried out after the inspection.", [dep("T14", "T13")]),
+    ("We anticipate the painting slipping by roughly an hour.", [shift("T13", 1)]),
+    ("The wiring has overrun and will now take 2.5 hours in total.", [dur("T12", 2.5)]),
+]
+"""Formal notices: "rescheduled to commence", "revised duration", "precede", "subsequent
+to", "must not coincide", "expedited", "withdrawn", "restored to service"."""
+
 
 @pytest.mark.parametrize(("text", "expected"), CASES)
 def test_recall(text: str, expected: list[Change]) -> None:
@@ -186,4 +216,9 @@ def test_recall(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), SPOKEN)
 def test_spoken_and_chat(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), FORMAL)
+def test_formal_notices(text: str, expected: list[Change]) -> None:
     test_recall(text, expected)

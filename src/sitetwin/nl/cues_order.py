@@ -40,8 +40,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:must|should|has\s+to|have\s+to|needs?\s+to|can|may|will|shall|is\s+to|are\s+to)"
             r"\s+(?:only\s+)?(?:be\s+)?(?:(?:start|started|begin|begun|happen|go|run|done"
-            r"|performed|take\s+place|carried\s+out|come|scheduled|proceed|placed|put|do)\s+)?"
-            r"(?:only\s+)?(?:after|once|following)\b"
+            r"|performed|take\s+place|carried\s+out|come|scheduled|proceed|placed|put|do"
+            r"|commence|commenced)\s+)?(?:only\s+)?(?:after|once|following|subsequent\s+to)\b"
         ),
     ),
     Spec(
@@ -224,6 +224,14 @@ ORDER_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(CON, pattern(rf"\b{CANT}\s+overlap\b")),
+    # "must not coincide", "shouldn't clash": forbidden (a plain "don't clash" lifts one)
+    Spec(
+        CON,
+        pattern(
+            r"\b(?:must\s+not|mustn't|should\s+not|shouldn't|can't|cannot|can\s+not|may\s+not"
+            r"|(?:is|are)\s+not\s+to)\s+(?:clash|coincide|collide|interfere)\b(?:\s+with\b)?"
+        ),
+    ),
     # "keep the sprayer away from the drilling", "one at a time: X or Y, never both"
     Spec(
         CON,
@@ -244,7 +252,7 @@ ORDER_SPECS: tuple[Spec, ...] = (
         CON,
         pattern(
             r"\b(?:conflict|conflicts|conflicting|clash|clashes|clashing|interfere|interferes"
-            r"|collide|collides)\b(?:\s+with\b)?"
+            r"|collide|collides|coincide|coincides)\b(?:\s+with\b)?"
         ),
     ),
     Spec(

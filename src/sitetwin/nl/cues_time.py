@@ -216,7 +216,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"\b(?:delayed|delay|delays|late|postponed|postpone|pushed(?:\s+back|\s+out)?|set\s+back"
             r"|held\s+up|held\s+back|put\s+back|deferred|behind(?:\s+schedule)?|slipped|slips"
-            r"|slip|slid|slides|slide|sliding|moved\s+back|starts?\s+later|starting\s+later)\s+"
+            r"|slip|slipping|slid|slides|slide|sliding|moved\s+back|starts?\s+later|starting\s+later)\s+"
             r"(?:(?:by|for|of)\s+)?§H"
             r"(?P<v>§D)"
         ),
@@ -277,7 +277,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         S,
         pattern(
-            r"\b(?:brought\s+forward|moved\s+(?:up|forward)|pulled\s+forward|advanced"
+            r"\b(?:brought\s+forward|moved\s+(?:up|forward)|pulled\s+forward|advanced|expedited"
             r"|anticipated(?:\s+of)?"
             r"|ahead(?:\s+of\s+schedule)?|earlier|early|sooner)\s+(?:by\s+)?§H(?P<v>§D)"
         ),
