@@ -205,6 +205,34 @@ FORMAL: list[tuple[str, list[Change]]] = [
 """Formal notices: "rescheduled to commence", "revised duration", "precede", "subsequent
 to", "must not coincide", "expedited", "withdrawn", "restored to service"."""
 
+THREADS: list[tuple[str, list[Change]]] = [
+    ("paintng delayd 1hr", [shift("T13", 1)]),
+    ("wirng wil take 3hrs", [dur("T12", 3)]),
+    ("insp not b4 hr 3", [es("T14", 3)]),
+    ("sprayr is broken", [RobotDown(robot="R6-1")]),
+    ("drilling +1hr longer", [dur("T6", 1.5)]),
+    ("Mike: can we push painting 1h?\nSarah: no, keep it as is", []),
+    ("Mike: wiring is 3h now\nSarah: ok noted", [dur("T12", 3)]),
+    ("Tom: the sprayer's down\nTom: nvm it's back", []),
+    ("Ana: inspection delayed 30 min\nAna: sorry, wrong project", []),
+    ("Ben: drilling takes 1h\nBen: actually 45 min", [dur("T6", 0.75)]),
+    ("the wiring is 3 hrs, painting unchanged", [dur("T12", 3)]),
+    ("painting stays at 1 hour, wiring goes up to 3 hours", [dur("T12", 3)]),
+    ("everything as per plan except the drilling, which is now 1 hour", [dur("T6", 1)]),
+    ("re the inspection: no change", []),
+    ("painting - on hold till hour 6", [es("T13", 6)]),
+    ("Inspection ✅ 30 min as planned", []),
+    ("scratch the delay on painting", []),
+    ("wiring delay cancelled", []),
+]
+"""Chat threads and shorthand: typos, "+1hr longer", "actually 45 min" on its own line,
+a question turned down, "nvm", "wrong project", "goes up to 3 hours", "as planned"."""
+NOT_YET: list[tuple[str, list[Change]]] = [
+    ("Joe: should we delay the wiring?\nKim: yes, by an hour", [shift("T12", 1)]),
+]
+"""Known miss: an answer that gives the amount ("yes, by an hour") to a question asking
+for the change without one."""
+
 
 @pytest.mark.parametrize(("text", "expected"), CASES)
 def test_recall(text: str, expected: list[Change]) -> None:
@@ -221,4 +249,15 @@ def test_spoken_and_chat(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), FORMAL)
 def test_formal_notices(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), THREADS)
+def test_threads_and_shorthand(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.xfail(strict=True, reason="not read right yet")
+@pytest.mark.parametrize(("text", "expected"), NOT_YET)
+def test_not_yet(text: str, expected: list[Change]) -> None:
     test_recall(text, expected)

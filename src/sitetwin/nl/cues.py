@@ -40,6 +40,8 @@ _NOT_BACK = frozenset(
 _FACTOR_WORDS = {"doub": 2.0, "trip": 3.0, "halv": 0.5}
 _ON_TOP = re.compile(r"\b(?:another|a\s+further|further|extra|additional)\s+$")
 _MORE_AFTER = re.compile(r"\s+(?:longer|more|extra|additional|over)\b")
+_LONGER_AFTER = re.compile(r"\s*longer\b")
+"""After a "+1 h" that would be a delay: "drilling +1hr longer" lengthens the work."""
 _LESS_AFTER = re.compile(r"\s+(?:less|shorter|quicker|faster|fewer)\b")
 
 
@@ -64,6 +66,9 @@ def _value(spec: Spec, m: re.Match[str], text: str) -> tuple[Kind, float | None,
                 kind, value, end = Kind.DURATION_DELTA, -d.hours, max(end, m.end("v") + less.end())
             elif d.extra:
                 kind = Kind.DURATION_DELTA
+        longer = _LONGER_AFTER.match(text, m.end("v")) if kind is Kind.SHIFT else None
+        if longer is not None and d is not None:
+            kind, end = Kind.DURATION_DELTA, max(end, longer.end())
     elif kind is Kind.DURATION_FACTOR:
         value = parse_factor(raw)
         if value is None:

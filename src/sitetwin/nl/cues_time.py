@@ -151,6 +151,14 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
         sign=-1,
     ),
+    # "wiring goes up to 3 hours", "the inspection went down to 20 minutes"
+    Spec(
+        D,
+        pattern(
+            r"\b(?:goes|go|going|went|gone|is|are|has\s+gone|have\s+gone)\s+(?:up|down)\s+to\s+"
+            r"§H(?P<v>§D)(?!\s+(?:late|later|early|earlier|behind|ahead|delay))"
+        ),
+    ),
     # "gonna be more like three hours", "we're looking at 3 hours for the wiring"
     Spec(
         D,

@@ -176,7 +176,7 @@ _CORRECTION = re.compile(
     r"\b(?:sorry|i\s+meant|correction|scratch\s+that|make\s+that|my\s+mistake|my\s+bad"
     r"|scrap\s+that|to\s+correct|i\s+(?:said|wrote|told\s+you|mentioned)|ignore\s+(?:what|that|my)"
     r"|(?:says|said|reckons|confirms)(?=[^.;\n]*\bnow\b)|now\s+(?:\w+\s+){0,2}says"
-    r"|actually\s+no|no\s+wait)\b"
+    r"|actually\s+no|no\s+wait)\b|\bactually[\s,]+(?=\d|an?\s+hour|half\s+an)"
 )
 """Taken back, or said anew ("the driver says 2h now"): replaces what was said before."""
 _RESTATED = (
