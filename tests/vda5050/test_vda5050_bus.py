@@ -15,6 +15,8 @@ from pathlib import Path
 import pytest
 
 from sitetwin.fleet.adapter import (
+    MaterialReport,
+    MaterialStatus,
     RobotReport,
     RobotStateReport,
     RobotStatus,
@@ -124,6 +126,10 @@ def _status(robot: str, *, offline: bool) -> Check:
     return check
 
 
+def _material(material: str, status: MaterialStatus) -> Check:
+    return lambda r: isinstance(r, MaterialReport) and r.material == material and r.status is status
+
+
 def _battery(level: float) -> Check:
     return lambda r: isinstance(r, RobotStateReport) and abs(r.battery - level) < 1e-9
 
@@ -227,6 +233,68 @@ def test_cancel_withdraws_the_order_and_the_vehicle_takes_the_next(rig: Rig) -> 
     ]
     assert len(cancels) == 1
     rig.assert_valid_bus()
+
+
+def test_cancelling_a_delivery_under_way_puts_its_material_down(rig: Rig) -> None:
+    """A replan may withdraw a delivery that has begun (the twin then sends it again): what the
+    vehicle carried is reported on site again, as on a failure. Without it the material stayed
+    carried and the delivery's next attempt waited for it for ever (the case study hung)."""
+    rig.emulator(robots=["R2-2"])
+
+    async def scenario() -> list[RobotReport]:
+        adapter = VdaAdapter(rig.settings())
+        got: list[RobotReport] = []
+        try:
+            await collect(adapter, _online({"R2-2"}), 10, got)
+            delivery = TaskOrder(
+                order_id="T2#1", task="T2", robots=("R2-2",), duration_hours=2.0, material="M-T2"
+            )
+            await adapter.dispatch(delivery)
+            await collect(adapter, _material("M-T2", MaterialStatus.CARRIED), 10, got)
+            await adapter.cancel("T2#1")
+            await collect(adapter, _material("M-T2", MaterialStatus.DELIVERED), 5, got)
+            return got
+        finally:
+            await adapter.close()
+
+    got = run(scenario())
+    materials = [r for r in got if isinstance(r, MaterialReport) and r.material == "M-T2"]
+    assert [(r.status, r.location) for r in materials] == [
+        (MaterialStatus.CARRIED, None),
+        (MaterialStatus.DELIVERED, "dropped during T2"),
+    ]
+    assert not [r for r in got if isinstance(r, TaskFailedReport | TaskFinishedReport)]
+    rig.assert_valid_bus()
+
+
+def test_cancelling_a_delivery_not_begun_moves_no_material(rig: Rig) -> None:
+    """Withdrawn before its team started (here: a member that never comes), nothing was
+    carried and nothing is reported of the material."""
+    rig.emulator(robots=["R2-1"])
+
+    async def scenario() -> list[RobotReport]:
+        adapter = VdaAdapter(rig.settings(hold_s=0))
+        got: list[RobotReport] = []
+        try:
+            await collect(adapter, _online({"R2-1"}), 10, got)
+            pair = TaskOrder(
+                order_id="T2#1",
+                task="T2",
+                robots=("R2-1", "R2-2"),
+                duration_hours=0.2,
+                material="M-T2",
+            )
+            await adapter.dispatch(pair)
+            await quiet(adapter, 0.5, got)
+            await adapter.cancel("T2#1")
+            await quiet(adapter, 0.5, got)
+            return got
+        finally:
+            await adapter.close()
+
+    got = run(scenario())
+    assert not [r for r in got if isinstance(r, MaterialReport)]
+    assert not [r for r in got if isinstance(r, TaskStartedReport)]
 
 
 def test_a_replan_updates_an_order_the_vehicle_holds_unstarted(rig: Rig) -> None:
@@ -397,6 +465,44 @@ def test_last_will_marks_a_killed_vehicle_offline_and_goodbye_marks_offline(rig:
     states = {m["serialNumber"]: m["connectionState"] for m in rig.observer.of(Topic.CONNECTION)}
     assert states == {"R2-1": "CONNECTIONBROKEN", "R2-2": "OFFLINE"}
     rig.assert_valid_bus()
+
+
+def test_the_same_will_again_after_online_is_a_new_break(bus: Broker, tmp_path: Path) -> None:
+    """A vehicle may make its last will once, at its first connect, and leave those very bytes
+    at every break (headerId, timestamp and all): the will after a broker restart, then again
+    when the vehicle drops off later. The second is a new break, not a duplicate — dropped as
+    one, the vehicle stayed online until the silence timeout, which it beat by coming back."""
+    r = Rig(bus, tmp_path, {"R9": {"count": 1}})
+    fake = FakeVehicle(bus, r.interface, VehicleId("sitetwin", "R9-1"))
+    fake.start()
+    try:
+
+        async def scenario() -> tuple[list[RobotReport], VdaAdapter]:
+            adapter = VdaAdapter(r.settings(offline_grace_s=0.3))
+            got: list[RobotReport] = []
+            try:
+                await adapter.connect()
+                await asyncio.sleep(0.2)
+                will = fake.message({"connectionState": "CONNECTIONBROKEN"})
+                for _ in range(2):
+                    fake.send(Topic.CONNECTION, fake.message({"connectionState": "ONLINE"}))
+                    fake.send(Topic.STATE, fake.state())
+                    await collect(adapter, _status("R9-1", offline=False), 5, got)
+                    fake.send(Topic.CONNECTION, will)
+                    fake.send(Topic.CONNECTION, will)  # delivered twice: one break
+                    await collect(adapter, _status("R9-1", offline=True), 5, got)
+                return got, adapter
+            finally:
+                await adapter.close()
+
+        got, adapter = run(scenario())
+        statuses = [x.status for x in got if isinstance(x, RobotStateReport)]
+        assert statuses.count(RobotStatus.OFFLINE) == 2
+        assert adapter.stats.duplicates == 2
+        r.assert_valid_bus()
+    finally:
+        fake.stop()
+        r.close()
 
 
 SILENT = """

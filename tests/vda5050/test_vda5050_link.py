@@ -8,6 +8,7 @@ import asyncio
 import threading
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Literal
 
 import pytest
 
@@ -98,6 +99,51 @@ def test_loop_driven_links_share_the_loop_reconnect_and_leave_their_wills(bus: B
         await master.close()
 
     asyncio.run(main())
+
+
+@pytest.mark.parametrize("driver", ["loop", "thread"])
+def test_a_will_made_afresh_is_made_for_every_connect(
+    bus: Broker, driver: Literal["loop", "thread"]
+) -> None:
+    """A VDA 5050 will carries a headerId and a timestamp; the one a vehicle leaves after a
+    broker restart must be made for that connection, not be the first connection's again."""
+
+    async def main() -> list[bytes]:
+        wills: list[bytes] = []
+        base = f"{new_interface()}/v2/test"
+        master = Link(
+            bus.settings("sitetwin"),
+            on_message=lambda _topic, payload: wills.append(payload),
+            subscriptions=[f"{base}/V/connection"],
+        )
+        made: list[bytes] = []
+
+        def will() -> bytes:
+            made.append(f"will {len(made) + 1}".encode())
+            return made[-1]
+
+        vehicle = Link(
+            bus.settings("vehicle"),
+            on_message=lambda _t, _p: None,
+            will=Will(f"{base}/V/connection", will, retain=False),
+            client_id=f"test-will-{base}",
+            driver=driver,
+        )
+        master.start()
+        vehicle.start()
+        await master.wait_connected(10)
+        await vehicle.wait_connected(10)
+        await asyncio.to_thread(bus.stop)
+        await asyncio.to_thread(bus.start)
+        await settle(lambda: master.connected and vehicle.connects == 2, 20)
+        wills.clear()  # (the broker may or may not have sent the first will as it went down)
+        await vehicle.abort()
+        await settle(lambda: bool(wills), 10)
+        await master.close()
+        assert made == [b"will 1", b"will 2"]
+        return wills
+
+    assert asyncio.run(main()) == [b"will 2"]
 
 
 def test_the_emulator_runs_its_fleet_without_a_network_thread_per_vehicle(

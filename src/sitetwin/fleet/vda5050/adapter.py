@@ -6,7 +6,9 @@ for a member that holds the order unstarted (gathered, work not released): the a
 that order for ``hold_s``, and new work for the vehicle in that time (a replan gives the task
 to it again, or another one) goes out as the held order's next update (``orders.Held``) — no
 cancel, no stop; a hold that runs out is cancelled then. Otherwise
-``pause``/``resume`` are ``startPause``/``stopPause`` instant actions. An order goes to a vehicle
+``pause``/``resume`` are ``startPause``/``stopPause`` instant actions. A delivery cancelled
+after its start puts its material down (reported on site, as when the task fails), so that
+the delivery sent again can go. An order goes to a vehicle
 once it has reported a state with no order under way (its first node is where it stands); until
 the vehicle's state shows an update it is resent — after ``resend_after_s``, when we reconnect
 to the broker, and when the vehicle comes back ONLINE. A dispatch gives the loop a turn when
@@ -15,7 +17,8 @@ handled before its last are built, not after all of them.
 
 In: ``state``, ``connection`` and ``factsheet`` of every vehicle in the fleet file. Each
 message is parsed, checked against the VDA 5050 schema of its version, matched to its topic's
-vehicle and dropped if we saw its (headerId, timestamp) already; anything wrong is logged and
+vehicle and dropped if we saw its (headerId, timestamp) already (a ``connection`` message:
+if it repeats the one before it); anything wrong is logged and
 counted in ``stats.rejected``, never raised. States become reports (``team`` for the task
 reports, a ``RobotStateReport`` when status, pause or task change, or position/battery after
 ``robot_report_interval_s``); connection OFFLINE / CONNECTIONBROKEN (the last will) or no
@@ -151,6 +154,8 @@ class _Vehicle:
     """An order of a withdrawn task it holds unstarted, kept for new work until ``held_until``."""
     held_until: float = 0.0
     seen: deque[tuple[Topic, int, str]] = field(default_factory=lambda: deque(maxlen=64))
+    connection: tuple[int, str] | None = None
+    """(headerId, timestamp) of the last ``connection`` message (see ``_duplicate``)."""
     topics: dict[tuple[Topic, str], str] = field(default_factory=dict)
     """Topic names by (subtopic, version), made once."""
 
@@ -214,6 +219,17 @@ class VdaAdapter:
         if team is None or not team.active:
             return
         team.ended = "cancelled"
+        order = team.order
+        if team.started and order.material:
+            # what the team carried is put down where it stands (as on a failure): the twin
+            # has it on site again, and the delivery that is sent next can go
+            self._emit(
+                MaterialReport,
+                key=f"vda:{order_id}:dropped",
+                material=order.material,
+                status=MaterialStatus.DELIVERED,
+                location=f"dropped during {order.task}",
+            )
         for m in team.members.values():
             v = self._vehicle(m.robot)
             if v.team == order_id:
@@ -544,11 +560,9 @@ class VdaAdapter:
         if (message["manufacturer"], message["serialNumber"]) != vid:
             self._reject(topic, "manufacturer/serialNumber differ from the topic")
             return
-        mark = (sub, int(message["headerId"]), str(message["timestamp"]))
-        if mark in v.seen:
+        if self._duplicate(v, sub, message):
             self.stats.duplicates += 1
             return
-        v.seen.append(mark)
         if message["version"] != v.version and sub is not Topic.FACTSHEET:
             v.version = str(message["version"])  # answer in the version the vehicle speaks
         if sub is Topic.CONNECTION:
@@ -557,6 +571,23 @@ class VdaAdapter:
             self._on_state(v, parse_state(message))
         elif sub is Topic.FACTSHEET:
             self._on_factsheet(v, message)
+
+    @staticmethod
+    def _duplicate(v: _Vehicle, sub: Topic, message: dict[str, Any]) -> bool:
+        """Seen already (a QoS 1 redelivery, a retained message again), by (headerId,
+        timestamp). A ``connection`` message only repeats the one just before it: a vehicle
+        whose will was made once (at its first connect) leaves the same will at every break,
+        and a will again after an ONLINE is a new break, not a duplicate."""
+        header, stamp = int(message["headerId"]), str(message["timestamp"])
+        if sub is Topic.CONNECTION:
+            again = v.connection == (header, stamp)
+            v.connection = (header, stamp)
+            return again
+        mark = (sub, header, stamp)
+        if mark in v.seen:
+            return True
+        v.seen.append(mark)
+        return False
 
     def _on_connect(self) -> None:
         assert self._link is not None

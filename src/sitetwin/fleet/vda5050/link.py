@@ -129,7 +129,10 @@ class Will:
     """The last will the broker publishes if this connection breaks without a goodbye."""
 
     topic: str
-    payload: bytes
+    payload: bytes | Callable[[], bytes]
+    """The bytes, or a function that makes them afresh before every (re)connect: a VDA 5050
+    will carries a headerId and a timestamp, and the same bytes left again after a reconnect
+    are, to a receiver, a duplicate of the will it saw at the first break (and dropped)."""
     retain: bool = True
 
 
@@ -193,8 +196,7 @@ class Link:
             c.tls_set_context(_tls_context(broker.tls, self._tls_failed))
             if broker.tls.insecure:
                 c.tls_insecure_set(True)
-        if will is not None:
-            c.will_set(will.topic, will.payload, qos=QOS, retain=will.retain)
+        self._will = will
         c.max_inflight_messages_set(MAX_INFLIGHT)
         c.reconnect_delay_set(1, broker.reconnect_max_s)
         c.on_connect = self._paho_connect
@@ -202,12 +204,22 @@ class Link:
         c.on_message = self._paho_message
         c.on_connect_fail = self._paho_connect_fail
         c.on_socket_open = _no_delay
+        if will is not None and callable(will.payload) and driver == "thread":
+            c.on_pre_connect = self._arm_will  # in paho's thread, before each connect
         if driver == "loop":
             c.on_socket_open = self._socket_open
             c.on_socket_close = self._socket_close
             c.on_socket_register_write = self._want_write
             c.on_socket_unregister_write = self._written
         self._client = c
+        if will is not None and not callable(will.payload):
+            c.will_set(will.topic, will.payload, qos=QOS, retain=will.retain)
+
+    def _arm_will(self, *_: object) -> None:
+        """Give paho a will made afresh for the next CONNECT (``Will.payload`` a function)."""
+        will = self._will
+        if will is not None and callable(will.payload):
+            self._client.will_set(will.topic, will.payload(), qos=QOS, retain=will.retain)
 
     # -- control (asyncio side) ----------------------------------------------------------------
 
@@ -341,6 +353,7 @@ class Link:
         self._retry = None
         if not self._started or self._sock is not None or self._connecting:
             return
+        self._arm_will()  # on the loop, not in the worker thread
         try:
             future = self._loop.run_in_executor(None, self._connect_blocking)
         except RuntimeError:  # the loop is shutting down

@@ -8,7 +8,7 @@ other (WAITING → RUNNING → FINISHED) for their ``duration`` parameter in sit
 by the seeded noise and by ``slow``. State goes out on every change (the changes of one instant
 in one state) and every ``state_every_s`` (each vehicle at a phase of its own); ``connection``
 is ONLINE (retained) on connect, OFFLINE on a clean stop, and the broker's last will says
-CONNECTIONBROKEN otherwise.
+CONNECTIONBROKEN otherwise (a will made afresh for every connect).
 
 Disruptions: ``break_down`` (a FATAL error; running work fails), ``repair``, ``slow`` (a task
 takes longer from now on) and ``go_silent`` (drop the connection without a goodbye, or stay
@@ -119,19 +119,25 @@ class EmulatedVehicle:
         c = self.config
         return topic_name(c.interface, c.version, c.id, topic)
 
-    def _new_link(self) -> Link:
+    def _will(self) -> bytes:
+        """The last will for the next connect, with a header of its own: a will kept from the
+        first connect would, after a reconnect, break again as the very message (headerId,
+        timestamp) of the first break, which the master drops as a duplicate."""
         will = self._headers.wrap(
             self.config.id,
             Topic.CONNECTION,
             self.config.version,
             {"connectionState": "CONNECTIONBROKEN"},
         )
+        return encode(will)
+
+    def _new_link(self) -> Link:
         return Link(
             self.broker,
             on_message=self._on_message,
             on_connect=self._on_connect,
             subscriptions=[self._topic(Topic.ORDER), self._topic(Topic.INSTANT_ACTIONS)],
-            will=Will(self._topic(Topic.CONNECTION), encode(will)),
+            will=Will(self._topic(Topic.CONNECTION), self._will),
             client_id=f"{self.config.id.manufacturer}-{self.config.id.serial_number}-{id(self):x}",
             driver="loop",  # every vehicle's connection on this loop, no paho thread each
         )
