@@ -227,6 +227,17 @@ THREADS: list[tuple[str, list[Change]]] = [
 ]
 """Chat threads and shorthand: typos, "+1hr longer", "actually 45 min" on its own line,
 a question turned down, "nvm", "wrong project", "goes up to 3 hours", "as planned"."""
+CONTRASTS: list[tuple[str, list[Change]]] = [
+    ("drilling: originally 30 min, now 1 hour", [dur("T6", 1)]),
+    ("painting was planned for 1 hour, will be 2 hours", [dur("T13", 2)]),
+    ("the painting was planned for 1 hour, now 2 hours", [dur("T13", 2)]),
+    ("the inspection was scheduled for 30 minutes, now 45 minutes", [dur("T14", 0.75)]),
+    ("the wiring was expected to take 2 hours but now needs 3 hours", [dur("T12", 3)]),
+    ("originally the drilling was supposed to take 1 hour", []),
+    ("the duct framing was meant to take 2 hours", []),
+]
+"""A plan that was, then the present set against it ("now", "but", "will be"): the new
+amount is the change; the old plan alone is none."""
 NOT_YET: list[tuple[str, list[Change]]] = [
     ("Joe: should we delay the wiring?\nKim: yes, by an hour", [shift("T12", 1)]),
 ]
@@ -260,4 +271,9 @@ def test_threads_and_shorthand(text: str, expected: list[Change]) -> None:
 @pytest.mark.xfail(strict=True, reason="not read right yet")
 @pytest.mark.parametrize(("text", "expected"), NOT_YET)
 def test_not_yet(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), CONTRASTS)
+def test_old_plan_against_new(text: str, expected: list[Change]) -> None:
     test_recall(text, expected)

@@ -151,6 +151,15 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
         sign=-1,
     ),
+    # "drilling: originally 30 min, now 1 hour", "planned for 1 hour, but will be 2 hours"
+    Spec(
+        D,
+        pattern(
+            r"(?:,|;|\s-+|\bbut)\s*(?:it(?:'s|\s+is)\s+|it\s+)?(?:now|will\s+be|'ll\s+be)\s+(?:at\s+)?"
+            r"§H(?P<v>§D)(?!\s+(?:late|later|early|earlier|behind|ahead|delay|longer|more|extra"
+            r"|less|shorter|before|after|from|of|in|into))"
+        ),
+    ),
     # "wiring goes up to 3 hours", "the inspection went down to 20 minutes"
     Spec(
         D,

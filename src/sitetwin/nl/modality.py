@@ -13,18 +13,23 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-__all__ = ["Retraction", "retracts", "undecided", "unreal"]
+__all__ = ["Retraction", "retracts", "superseded", "undecided", "unreal"]
 
 _POSSIBLE = re.compile(
     r"\b(?:might|may\s+(?:need|have|be|well|take|slip|end\s+up|also)|worst\s+case|best\s+case"
-    r"|potentially"
-    r"|(?:is|are|was|were)\s+(?:supposed|meant)\s+to|(?<!than\s)(?<!as\s)(?:originally|initially)"
-    r"|(?:was|were|had\s+been)\s+(?:planned|scheduled|expected)\s+to"
-    r"|(?:was|were)\s+(?:going\s+to|gonna)|(?:had|we'd)\s+planned\s+to)\b"
+    r"|potentially)\b"
 )
-"""Possibility, or a plan that was: "might take 3 hours", "was supposed to take 1 hour".
+"""Possibility: "might take 3 hours", "may need to", "worst case".
 "May run / go ahead" permits (an order or clash lifted) and "could take up to" warns of an
 amount to plan for: both still state something."""
+_WAS = re.compile(
+    r"\b(?:(?:is|are|was|were)\s+(?:supposed|meant)\s+to|(?<!than\s)(?<!as\s)(?:originally|initially)"
+    r"|(?:was|were|had\s+been)\s+(?:planned|scheduled|expected)\s+(?:to|for|at)"
+    r"|(?:was|were)\s+(?:going\s+to|gonna)|(?:had|we'd)\s+planned\s+to)\b"
+)
+"""A plan that was: "was supposed to take 1 hour", "originally 30 min" - unless what is
+said after it contrasts the present with it (``_NOW``)."""
+_NOW = re.compile(r"\b(?:now|but|instead|actually)\b")
 _ELSEWHERE = re.compile(
     r"\b(?:next\s+(?:week|month|monday|tuesday|wednesday|thursday|friday|job|project|phase)"
     r"|(?:on|at)\s+the\s+(?:other|next|previous|last|old)\s+(?:job|site|project|block)"
@@ -80,7 +85,18 @@ class Retraction:
 
 def unreal(clause: str) -> bool:
     """The clause supposes, floats, recalls or places elsewhere a change, not states one."""
+    was = _WAS.search(clause)
+    if was is not None and not _NOW.search(clause, was.end()):
+        return True
     return bool(_POSSIBLE.search(clause) or _PROPOSED.search(clause) or _ELSEWHERE.search(clause))
+
+
+def superseded(text: str, start: int, end: int) -> tuple[int, int] | None:
+    """Where ``text[start:end]`` states a plan that was, when what follows contrasts the
+    present with it ("was planned for 1 hour, *now* 2 hours"): the old plan's cues go."""
+    was = _WAS.search(text, start, end)
+    now = _NOW.search(text, was.end(), end) if was is not None else None
+    return None if was is None or now is None else (was.start(), now.start())
 
 
 def undecided(sentence: str) -> bool:

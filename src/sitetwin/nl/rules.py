@@ -36,7 +36,7 @@ from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.fallback import fallback_cues, per_item
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
-from sitetwin.nl.modality import retracts, undecided, unreal
+from sitetwin.nl.modality import retracts, superseded, undecided, unreal
 from sitetwin.nl.model import About, Clarification, Interpretation
 from sitetwin.nl.numbers import (
     DURATION,
@@ -1288,6 +1288,9 @@ class _Reader:
             for c in cues
         ]
         tasks, cues = _restarted(t, _unsaid(t, tasks)), _unsaid(t, cues)
+        if (old := superseded(t, clause.start, clause.end)) and any(c.end > old[1] for c in cues):
+            # "planned for 1 h, now 2 h": the old plan's cue goes, the new one stays
+            cues = [c for c in cues if not (old[0] <= c.start and c.end <= old[1])]
         cues = sorted([*cues, *_gapped(t, clause, cues)], key=_start)
         robots = [r for r in robots if not self._heading(r, robots, cues)]
         if any(c.kind in _WORK_KINDS for c in cues) and not any(
