@@ -149,7 +149,7 @@ class LazyPattern:
             source = source.replace(key, value)
         self.pattern = source
         self._compiled: re.Pattern[str] | None = None
-        self._literals: re.Pattern[str] | None = None
+        self._literals: frozenset[str] | None = None
         self._filtered = False
 
     @property
@@ -158,16 +158,13 @@ class LazyPattern:
             self._compiled = re.compile(self.pattern)
         return self._compiled
 
-    def may_match(self, text: str, pos: int, endpos: int) -> bool:
-        """False only if no match can lie in ``text[pos:endpos]``: one of the strings every
-        match contains (``prefilter``) is missing. One plain alternation, far cheaper than
-        the pattern."""
+    @property
+    def literals(self) -> frozenset[str] | None:
+        """Strings one of which every match contains (``prefilter``); ``None``: unknown."""
         if not self._filtered:
-            lits = required_literals(self.pattern)
-            if lits is not None:
-                self._literals = re.compile("|".join(map(re.escape, sorted(lits))))
+            self._literals = required_literals(self.pattern)
             self._filtered = True
-        return self._literals is None or self._literals.search(text, pos, endpos) is not None
+        return self._literals
 
     @property
     def has_value(self) -> bool:

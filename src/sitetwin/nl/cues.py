@@ -9,6 +9,7 @@ patterns live in ``cues_time``, ``cues_order`` and ``cues_robots``; this module 
 from __future__ import annotations
 
 import re
+from functools import cache
 
 from sitetwin.nl.cue_base import VAGUE, Cue, Kind, Spec
 from sitetwin.nl.cues_order import ORDER_SPECS
@@ -98,15 +99,28 @@ def _quantities(text: str, start: int, stop: int) -> frozenset[str]:
     return frozenset(found)
 
 
+@cache
+def _literals() -> tuple[str, ...]:
+    """Every spec's required literals, once: a clause is searched for each of them once
+    (a substring test), and a spec none of whose literals it holds is not run."""
+    found: set[str] = set()
+    for spec in _SPECS:
+        found |= spec.pattern.literals or frozenset()
+    return tuple(sorted(found))
+
+
 def find_cues(text: str, start: int = 0, end: int | None = None) -> list[Cue]:
     """Non-overlapping cues in ``text[start:end]``, longest first where they compete."""
     stop = len(text) if end is None else end
     present = _quantities(text, start, stop)
+    segment = text[start:stop]
+    said = {lit for lit in _literals() if lit in segment}
     found: list[tuple[int, int, Spec, Cue]] = []
     for spec in _SPECS:
         if spec.pattern.needs is not None and spec.pattern.needs not in present:
             continue
-        if not spec.pattern.may_match(text, start, stop):
+        lits = spec.pattern.literals
+        if lits is not None and lits.isdisjoint(said):
             continue
         for m in spec.pattern.finditer(text, start, stop):
             if m.end() == m.start():
