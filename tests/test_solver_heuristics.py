@@ -157,6 +157,8 @@ def test_only_robot_by_robot_makespan_solves_branch_on_starts(
     monkeypatch.setattr(
         pooled.PooledModel, "branch_on_starts", lambda self: calls.append(self.inst.assignment)
     )
+    # The skill-set relaxation alone proves small MSPSPs: keep the robot-level search.
+    monkeypatch.setattr(solve_module._Solve, "_relaxation_first", lambda _self: False)
     solve(random_mspsp(1), MAKESPAN)
     solve(random_rcpsp(1, n=8, resources=2), MAKESPAN)
     assert calls == [True]

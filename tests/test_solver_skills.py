@@ -1,8 +1,11 @@
-"""Hall-type skill pools of robot-by-robot (MSPSP-like) instances: valid, and strong.
+"""Hall-type skill pools of robot-by-robot (MSPSP-like) instances, and the relaxation
+that keeps only them.
 
 The pools are redundant: every plan must satisfy them (checked on solved plans, time
 point by time point) and removing them must not change an optimum. On a hand-made
-instance the pair of scarce skills must give the bound that single skills miss.
+instance the pair of scarce skills must give the bound that single skills miss. The
+relaxation lets robots switch tasks midway: its plans count only once robots that stay
+are found, and solving it first must not change an optimum either.
 """
 
 from __future__ import annotations
@@ -17,10 +20,12 @@ from sitetwin.solver import Status, solve
 from sitetwin.solver.energy import energy_bounds
 from sitetwin.solver.instance import build_instance
 from sitetwin.solver.skills import skill_pools
+from sitetwin.solver.unitassign import assign_units
 from solver_cases import MAKESPAN, random_mspsp
 
 pooled = importlib.import_module("sitetwin.solver.pooled")
 energy = importlib.import_module("sitetwin.solver.energy")
+solve_module = importlib.import_module("sitetwin.solver.solve")
 
 
 def _scarce_pair() -> Project:
@@ -100,3 +105,56 @@ def test_pools_keep_the_optimum(seed: int, monkeypatch: pytest.MonkeyPatch) -> N
     assert plain.objective == with_pools.objective
     # The plain model knows nothing of the pools, yet its plan satisfies them.
     assert _peak_overload(project, plain.plan) == []
+
+
+def _robots_would_switch() -> Project:
+    """X has a and b, Y has a and c, Z has b. A (a, 4 h), B (two b, 2 h), E (c, 2 h).
+
+    At every time point of A [0, 4), B [0, 2), E [2, 4) the units can be matched (B takes X
+    and Z, A takes Y; then E takes Y and A takes X), so the skill-set relaxation has
+    makespan 4; but A keeps one robot throughout: with X it cannot overlap B, with Y it
+    cannot overlap E, so the optimum is 6.
+    """
+    workers = {"X": ["a", "b"], "Y": ["a", "c"], "Z": ["b"]}
+    return Project(
+        name="switching",
+        robot_types={
+            w: RobotType(name=w, capabilities=dict.fromkeys(skills, 1), count=1)
+            for w, skills in workers.items()
+        },
+        tasks={
+            "A": Task(duration_hours=4, requires={"a": 1}),
+            "B": Task(duration_hours=2, requires={"b": 2}),
+            "E": Task(duration_hours=2, requires={"c": 1}),
+        },
+        capability_mode="one_per_robot",
+    )
+
+
+def test_relaxed_times_without_robots_that_stay_are_not_staffed() -> None:
+    inst = build_instance(_robots_would_switch(), MAKESPAN)
+    assert assign_units(inst, [("A", 0, 4), ("B", 0, 2), ("E", 2, 4)], 5.0) is None
+    placed = assign_units(inst, [("A", 0, 4), ("B", 4, 6), ("E", 0, 2)], 5.0)
+    assert placed is not None
+    robots = {x.id: sorted(r for r, _ in x.units) for x in placed}
+    assert robots == {"A": ["X-1"], "B": ["X-1", "Z-1"], "E": ["Y-1"]}
+
+
+def test_an_unstaffable_relaxation_falls_back_to_the_robot_level_model() -> None:
+    project = _robots_would_switch()
+    result = solve(project, MAKESPAN)
+    assert result.status is Status.OPTIMAL and result.plan is not None
+    assert result.objective == 6
+    assert_valid(project, result.plan)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_the_relaxation_first_keeps_the_optimum(seed: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    project = random_mspsp(seed, n=10, workers=5, skills=4, needs=3)
+    first = solve(project, MAKESPAN)
+    assert first.status is Status.OPTIMAL and first.plan is not None
+    assert_valid(project, first.plan)
+    monkeypatch.setattr(solve_module._Solve, "_relaxation_first", lambda _self: False)
+    robot_level = solve(project, MAKESPAN)
+    assert robot_level.status is Status.OPTIMAL
+    assert robot_level.objective == first.objective

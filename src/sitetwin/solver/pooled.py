@@ -78,7 +78,9 @@ class PooledModel:
     so an infeasible instance can name a small set of them that cannot hold together.
     With ``robots=True`` a replan also picks specific robots, so that its penalty counts
     real robot changes; without, it counts the fewest changes each mode allows (a lower
-    bound that the robot assignment after the solve usually meets).
+    bound that the robot assignment after the solve usually meets). With ``units=False`` a
+    ``one_per_robot`` model keeps only its skill-set cumulatives, no robot literals: a
+    relaxation whose plans still need robots (``solver.unitassign``).
     """
 
     def __init__(
@@ -88,6 +90,7 @@ class PooledModel:
         soft: bool = False,
         robots: bool = False,
         redundant: Redundant | None = None,
+        units: bool = True,
     ) -> None:
         self.inst = inst
         self.soft = soft
@@ -106,8 +109,10 @@ class PooledModel:
         self.robot_choice: dict[tuple[str, str], cp_model.IntVar] = {}
         self.unit_choice: dict[tuple[str, str, str], cp_model.IntVar] = {}
         """``one_per_robot`` only: (task, robot, capability) -> the robot covers that unit."""
-        if inst.assignment:
+        if inst.assignment and units:
             self._add_unit_assignment()
+        elif inst.assignment:
+            self._add_skill_pools()
         elif inst.previous and robots:
             self._add_robot_choice()
         # Redundant bounds hold for robot-by-robot models too (their pools are skill sets).
@@ -310,9 +315,13 @@ class PooledModel:
         for intervals in per_robot.values():
             if len(intervals) > 1:
                 m.add_no_overlap(intervals)
-        for pool in skill_pools(inst):
+        self._add_skill_pools()
+
+    def _add_skill_pools(self) -> None:
+        """Per Hall-type capability set a cumulative over the robots having one of them."""
+        for pool in skill_pools(self.inst):
             users = [(self.vars[tid].interval, q) for tid, q in pool.demand.items()]
-            m.add_cumulative([iv for iv, _ in users], [q for _, q in users], pool.holders)
+            self.model.add_cumulative([iv for iv, _ in users], [q for _, q in users], pool.holders)
 
     def _break_copy_symmetry(self, chains: Iterable[Sequence[str]]) -> None:
         """Identical copies of a task group are interchangeable: order them by one task."""

@@ -23,6 +23,7 @@ from sitetwin.solver.instance import Instance, topological_order
 __all__ = [
     "best_of",
     "conflict_partners",
+    "justified",
     "priority_rules",
     "reversed_instance",
     "serial_order",
@@ -152,6 +153,11 @@ def _justified(
             return plan
         plan = forward
     return plan
+
+
+def justified(inst: Instance, schedule: Scheduler[P], plan: Sequence[P]) -> Sequence[P]:
+    """``plan`` improved by forward-backward rounds (never longer)."""
+    return _justified(inst, reversed_instance(inst), schedule, plan)
 
 
 def best_of(inst: Instance, schedule: Scheduler[P]) -> Sequence[P] | None:

@@ -27,14 +27,20 @@ from sitetwin.solver.objective import (
 )
 from sitetwin.solver.options import SolveOptions
 from sitetwin.solver.pooled import PooledModel, Redundant
+from sitetwin.solver.priorities import justified
 from sitetwin.solver.result import ModelSize, Result, Status
-from sitetwin.solver.unitlist import best_unit_schedule
+from sitetwin.solver.unitassign import assign_units
+from sitetwin.solver.unitlist import UnitPlacement, best_unit_schedule, unit_list_schedule
 from sitetwin.solver.warmstart import best_list_schedule, warm_start
 
 __all__ = ["evaluate", "prepare", "replan", "solve", "unstaffable"]
 
 FIRST_PHASE_SHARE = 0.4
 """Of the time limit, what the makespan phase may use on instances above 40 tasks."""
+RELAXATION_SHARE = 0.3
+"""Of the time limit, what an MSPSP-like makespan may spend on its skill-set relaxation."""
+UNIT_ASSIGN_LIMIT_S = 2.0
+"""At most this long to find robots for the relaxation's plan (usually milliseconds)."""
 EXACT_REPLAN_MAX_TASKS = 40
 """Up to this size a replan whose robots miss the relaxation's bound is solved again with
 specific robots (exact); above, the relaxation's plan is kept (a replan must be quick)."""
@@ -110,6 +116,36 @@ def evaluate(inst: Instance, plan: Plan) -> float:
     return total
 
 
+class _Staffed(cp_model.CpSolverSolutionCallback):
+    """Robots for each improving plan of the skill-set relaxation; keeps the best staffed."""
+
+    def __init__(self, inst: Instance, pm: PooledModel, clock: Clock) -> None:
+        super().__init__()
+        self.inst, self.pm, self.clock = inst, pm, clock
+        self.best: list[UnitPlacement] | None = None
+
+    def on_solution_callback(self) -> None:
+        times = [
+            (tid, int(self.value(self.pm.vars[tid].start)), int(self.value(self.pm.vars[tid].end)))
+            for tid in self.inst.tasks
+        ]
+        limit = min(self.clock.left(), UNIT_ASSIGN_LIMIT_S)
+        placed = assign_units(self.inst, times, limit)
+        if placed is None:
+            # Robots would have to switch tasks: list-schedule robot by robot in the
+            # relaxation's start order instead, packed forward-backward.
+            start = {tid: (a, tid) for tid, a, _ in times}
+            listed = unit_list_schedule(self.inst, start.__getitem__)
+            if len(listed) == len(self.inst.tasks):
+                placed = list(justified(self.inst, unit_list_schedule, listed))
+        if placed and (self.best is None or _end(placed) < _end(self.best)):
+            self.best = placed
+
+
+def _end(plan: list[UnitPlacement]) -> int:
+    return max((x.end for x in plan), default=0)
+
+
 class _Solve:
     def __init__(self, inst: Instance, clock: Clock) -> None:
         self.inst = inst
@@ -119,10 +155,22 @@ class _Solve:
         self.for_makespan = Redundant.of(inst, end_sums=False, energy=self._makespan_only())
 
     def run(self) -> Result:
+        relaxed: tuple[list[UnitPlacement] | None, int] = (None, 0)
+        if self._relaxation_first():
+            outcome = self._relaxed_units()
+            if isinstance(outcome, Result):
+                return outcome
+            relaxed = outcome
         # Phase 1: makespan alone. Fast, and its optimum is a valid bound for the full objective.
         first = PooledModel(self.inst, redundant=self.for_makespan)
         first.model.minimize(first.makespan)
-        self._hint_previous(first)
+        placed, at_least = relaxed
+        if at_least:
+            first.model.add(first.makespan >= at_least)
+        if placed:
+            first.hint_units(placed)
+        else:
+            self._hint_previous(first)
         if self._robot_by_robot_makespan():
             first.branch_on_starts()
         s1 = self._solver(self._first_phase_limit())
@@ -171,6 +219,46 @@ class _Solve:
     def _robot_by_robot_makespan(self) -> bool:
         """Makespan alone with robots chosen one by one (MSPSP-like): search on starts."""
         return self._makespan_only() and self.inst.assignment
+
+    def _relaxation_first(self) -> bool:
+        """MSPSP-like makespan without started work: search the skill-set relaxation first."""
+        return self._robot_by_robot_makespan() and not self.inst.frozen and not self.inst.previous
+
+    def _relaxed_units(self) -> Result | tuple[list[UnitPlacement] | None, int]:
+        """The makespan on the skill-set relaxation (no robot literals), then robots for it.
+
+        The relaxation's bound holds for the instance. When its plan gets robots that stay
+        with each task throughout (``assign_units``) it is a plan of the instance: proven
+        optimal if the relaxation was, else the hint of the robot-level search that gets
+        the time left. Returns that plan's result, or (hint, makespan bound) for the search.
+        """
+        pm = PooledModel(self.inst, redundant=self.for_makespan, units=False)
+        pm.model.minimize(pm.makespan)
+        listed = best_unit_schedule(self.inst)
+        if listed:
+            pm.hint_units(listed)
+        s = new_solver(
+            self.opt,
+            self.clock.left() * RELAXATION_SHARE,
+            tasks=len(self.inst.tasks),
+            makespan_only=True,
+        )
+        staffed = _Staffed(self.inst, pm, self.clock)
+        st = s.solve(pm.model, staffed)
+        if st not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return listed, 0  # the robot-level model finds what is wrong (or runs out of time)
+        bound, placed = int(s.best_objective_bound), staffed.best
+        if placed is None:
+            return listed, bound
+        if _end(placed) > bound or st != cp_model.OPTIMAL:
+            return placed, bound
+        modes = {tid: t.modes[0] for tid, t in self.inst.tasks.items()}
+        scheduled = [Scheduled(x.id, x.start, x.end, modes[x.id]) for x in placed]
+        plan = self._plan(scheduled, {x.id: tuple(r for r, _ in x.units) for x in placed})
+        hours = self.opt.weights.makespan * self.inst.to_hours(bound)
+        return make_result(
+            pm.model, self.clock, Status.OPTIMAL, plan, (evaluate(self.inst, plan), hours)
+        )
 
     @cached_property
     def redundant(self) -> Redundant:
