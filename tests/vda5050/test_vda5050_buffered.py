@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import asyncio
 import socket
+import struct
 import time
 
-from paho.mqtt.enums import CallbackAPIVersion
+from paho.mqtt.enums import CallbackAPIVersion, _ConnectionState
 
 from sitetwin.fleet.vda5050.broker import BrokerSettings, TlsSettings
 from sitetwin.fleet.vda5050.buffered import BufferedClient
@@ -52,6 +53,57 @@ def test_small_reads_come_from_one_recv_and_writes_leave_together() -> None:
         peer.setblocking(True)
         assert client.flush() and not client.pending
         assert peer.recv(16) == b"onetwo"
+    finally:
+        ours.close()
+        peer.close()
+
+
+def _publish_packet(topic: bytes, payload: bytes, mid: int, qos: int = 1) -> bytes:
+    body = struct.pack("!H", len(topic)) + topic + (struct.pack("!H", mid) if qos else b"")
+    body += payload
+    assert len(body) < 128 * 128
+    length = (
+        bytes([len(body)]) if len(body) < 128 else bytes([len(body) & 127 | 128, len(body) >> 7])
+    )
+    return bytes([0x30 | qos << 1]) + length + body
+
+
+def test_whole_publishes_and_pubacks_are_read_straight_from_the_buffer() -> None:
+    """Messages (QoS 0 and 1, one cut across two ``recv``) reach ``on_message_data`` whole
+    and in order, each QoS 1 one's PUBACK is buffered, a PUBACK completes its publish; a
+    QoS 2 message still goes through paho (PUBREC)."""
+    ours, peer = socket.socketpair()
+    ours.setblocking(False)
+    client = _client_on(ours)
+    client._state = _ConnectionState.MQTT_CS_CONNECTED
+    got: list[tuple[str, bytes]] = []
+    client.on_message_data = lambda topic, payload: got.append((topic, payload))
+    try:
+        info = client.publish("a/state", b"s", qos=1)
+        client.loop_write()
+        client._wbuf.clear()
+        assert not info.is_published()
+        big = bytes(range(256)) * 2  # a two-byte remaining length
+        data = _publish_packet(b"a/order", b"one", 7) + _publish_packet(b"a/order", big, 8)
+        data += _publish_packet(b"a/x", b"zero", 0, qos=0)
+        data += b"\x40\x02" + struct.pack("!H", info.mid)
+        cut = 30  # inside the second message
+        peer.sendall(data[:cut])
+        while client.buffered or not got:
+            client.loop_read()
+        peer.sendall(data[cut:])
+        time.sleep(0.05)
+        for _ in range(10):
+            client.loop_read()
+        assert got == [("a/order", b"one"), ("a/order", big), ("a/x", b"zero")]
+        assert bytes(client._wbuf) == b"\x40\x02\x00\x07\x40\x02\x00\x08"
+        assert info.is_published() and not client._out_messages
+        client._wbuf.clear()
+        peer.sendall(_publish_packet(b"a/order", b"two", 9, qos=2))
+        time.sleep(0.05)
+        client.loop_read()
+        client.loop_write()
+        assert bytes(client._wbuf) == b"\x50\x02\x00\x09"  # paho's PUBREC
     finally:
         ours.close()
         peer.close()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import asyncio
 import copy
+import random
+from datetime import UTC, datetime
 from importlib import resources
 from typing import Any
 
@@ -13,7 +15,7 @@ from sitetwin.fleet.adapter import TaskOrder
 from sitetwin.fleet.vda5050 import schema
 from sitetwin.fleet.vda5050.actions import task_stops
 from sitetwin.fleet.vda5050.broker import BrokerSettings
-from sitetwin.fleet.vda5050.clock import SiteClock
+from sitetwin.fleet.vda5050.clock import SiteClock, parse_stamp, utc_stamp
 from sitetwin.fleet.vda5050.emulator.factsheet import factsheet_body
 from sitetwin.fleet.vda5050.emulator.vehicle import EmulatedVehicle, VehicleConfig
 from sitetwin.fleet.vda5050.fleetfile import FleetFile
@@ -127,3 +129,15 @@ def test_headers_count_per_vehicle_and_topic() -> None:
         h.wrap(other, Topic.ORDER, "2.0.0", {})["headerId"],
     ]
     assert ids == [0, 1, 0, 0]
+
+
+def test_stamps_read_as_datetime_writes_them() -> None:
+    """``utc_stamp`` formats each second once; the milliseconds round as ``datetime`` does."""
+    rng = random.Random(5050)
+    times = [rng.uniform(0, 2e9) for _ in range(5000)]
+    times += [1.7e9 + k * 0.0007 for k in range(5000)]  # many stamps within a second
+    times += [1_765_000_000 + ms / 1000 - 5e-7 for ms in range(0, 3000, 7)]  # at the roundings
+    for t in times:
+        d = datetime.fromtimestamp(t, tz=UTC)
+        assert utc_stamp(t) == d.strftime("%Y-%m-%dT%H:%M:%S.") + f"{d.microsecond // 1000:03d}Z"
+        assert abs(parse_stamp(utc_stamp(t)) - t) < 1e-3

@@ -8,6 +8,7 @@ timestamp means the same site time on both sides.
 
 from __future__ import annotations
 
+import math
 import time
 from datetime import UTC, datetime
 
@@ -37,10 +38,26 @@ class SiteClock:
         return site_seconds / self.speed
 
 
+_second: list[tuple[int, str]] = [(-1, "")]
+"""The last whole second formatted (``strftime`` is most of a stamp's cost, ~4 µs, and a
+burst stamps hundreds of messages within the same second)."""
+
+
 def utc_stamp(unix: float | None = None) -> str:
     """ISO 8601 UTC with milliseconds, as VDA 5050 writes it: ``2024-05-01T10:00:03.120Z``."""
-    t = datetime.fromtimestamp(time.time() if unix is None else unix, tz=UTC)
-    return t.strftime("%Y-%m-%dT%H:%M:%S.") + f"{t.microsecond // 1000:03d}Z"
+    t = time.time() if unix is None else unix
+    frac, whole = math.modf(t)
+    us = round(frac * 1e6)  # as ``datetime.fromtimestamp`` rounds
+    if us >= 1_000_000:
+        whole, us = whole + 1, us - 1_000_000
+    elif us < 0:
+        whole, us = whole - 1, us + 1_000_000
+    second, left = int(whole), us // 1000
+    cached, prefix = _second[0]
+    if cached != second:
+        prefix = datetime.fromtimestamp(second, tz=UTC).strftime("%Y-%m-%dT%H:%M:%S.")
+        _second[0] = (second, prefix)
+    return f"{prefix}{left:03d}Z"
 
 
 def parse_stamp(text: str) -> float:

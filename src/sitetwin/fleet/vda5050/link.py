@@ -6,7 +6,10 @@ calls ``on_connect`` so the owner can resend what was not acknowledged. Callback
 asyncio loop, never on paho's thread, so the owner needs no locks. QoS 1 throughout.
 
 Messages reach the loop in batches: paho's thread queues each one and wakes the loop only when
-the queue was empty, so a burst costs one wake-up, not one per message. (Driving paho from the
+the queue was empty, so a burst costs one wake-up, not one per message. Either driver reads
+through ``buffered.BufferedClient``: one ``recv`` for all the kernel holds, and whole PUBLISH
+and PUBACK packets taken from it without paho's per-packet objects (in a 5-round bench the
+adapter's process and the emulator each used 15-25 % less CPU a round). (Driving paho from the
 loop itself, without the thread, was tried and measured slower on 2 busy cores: the thread does
 the socket work in parallel with the loop's Python.)
 
@@ -183,11 +186,12 @@ class Link:
         """``_connect_blocking`` runs in a worker thread."""
         self._opened: socket.socket | None = None
         """The socket it opened, for ``_connect_done``."""
-        c = (BufferedClient if driver == "loop" else mqtt.Client)(
+        c = BufferedClient(
             CallbackAPIVersion.VERSION2,
             client_id=self.client_id,
             clean_session=True,
             protocol=mqtt.MQTTv311,
+            buffer_writes=driver == "loop",
         )
         if broker.username is not None:
             password = broker.password.get_secret_value() if broker.password else None
@@ -201,11 +205,11 @@ class Link:
         c.reconnect_delay_set(1, broker.reconnect_max_s)
         c.on_connect = self._paho_connect
         c.on_disconnect = self._paho_disconnect
-        c.on_message = self._paho_message
         c.on_connect_fail = self._paho_connect_fail
         c.on_socket_open = _no_delay
         if will is not None and callable(will.payload) and driver == "thread":
             c.on_pre_connect = self._arm_will  # in paho's thread, before each connect
+        c.on_message_data = self._message_data
         if driver == "loop":
             c.on_socket_open = self._socket_open
             c.on_socket_close = self._socket_close
@@ -543,15 +547,17 @@ class Link:
         if self.driver == "loop":
             self._reconnect_later()  # nothing when we stopped or dropped
 
-    def _paho_message(self, _client: mqtt.Client, _userdata: object, msg: mqtt.MQTTMessage) -> None:
+    def _message_data(self, topic: str, payload: bytes) -> None:
+        """A message read (``BufferedClient.on_message_data``): ``driver="loop"``, straight to
+        the owner; ``driver="thread"``, queued for the loop."""
         if self.driver == "loop":
             try:
-                self._on_message(msg.topic, bytes(msg.payload))
+                self._on_message(topic, payload)
             except Exception:  # one message must not keep the rest from the owner
-                log.exception("mqtt %s: error handling a message on %s", self.client_id, msg.topic)
+                log.exception("mqtt %s: error handling a message on %s", self.client_id, topic)
             return
         with self._incoming_lock:
-            self._incoming.append((msg.topic, bytes(msg.payload)))
+            self._incoming.append((topic, payload))
             if len(self._incoming) > 1:
                 return  # the loop has been woken for the batch already
         self._post(self._deliver)
