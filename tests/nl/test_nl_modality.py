@@ -15,10 +15,10 @@ from collections import Counter
 
 import pytest
 from nl_catalogues import case_study
-from nl_changes import conflict, dep, dur, shift
+from nl_changes import conflict, count, dep, dur, shift
 
 from sitetwin.bench.narratives.messages import paper_keys
-from sitetwin.changes import Change, RobotDown, SetDeadline, SetEarliestStart
+from sitetwin.changes import Change, RobotDown, RobotUp, SetDeadline, SetEarliestStart
 from sitetwin.nl import interpret
 
 NONE: list[Change] = []
@@ -197,6 +197,30 @@ QUIET: list[tuple[str, list[Change]]] = [
 """Messages that change nothing: as planned, elsewhere or another week, asked, hoped,
 planned once and dropped, permitted when never forbidden (and one polite request that does)."""
 
+CAUSES: list[tuple[str, list[Change]]] = [
+    ("since the paint arrived late, the painting starts an hour later", [shift("T13", 1)]),
+    ("because of the rain the inspection is delayed by 30 minutes", [shift("T14", 0.5)]),
+    ("as the drill bits are blunt, drilling will take an hour", [dur("T6", 1)]),
+    ("R2-1 is down", [RobotDown(robot="R2-1")]),
+    ("R3-1 is back in action", [RobotUp(robot="R3-1")]),
+    ("add two heavy precise manipulators to the fleet", [count("R2", 2)]),
+    ("we're getting one more inspection robot", [count("R7", 1)]),
+    ("given the delay, wiring now takes 3 hours", [dur("T12", 3)]),
+    ("now that the drilling is done early, nothing else changes", NONE),
+    ("when the sprayer is fixed, painting can go ahead", NONE),
+    ("once the inspection is done the painting may begin", [dep("T14", "T13")]),
+    ("the wiring will be late by an hour unless the electrician finds the cable", NONE),
+    ("should the sprayer fail, the painting would be delayed", NONE),
+    ("in the event of rain, postpone the painting by 2 hours", NONE),
+    (
+        "the drilling was quick today, 20 minutes instead of 30, no changes needed for the plan",
+        NONE,
+    ),
+]
+"""A cause ("since", "because", "as", "given") states the change; a condition ("when",
+"unless", "should X fail", "in the event of") does not, nor a report that ends "no changes
+needed". Robots by id, counts added, orders after "once"."""
+
 
 @pytest.mark.parametrize(("text", "expected"), MIXED)
 def test_mixed_messages(text: str, expected: list[Change]) -> None:
@@ -211,4 +235,9 @@ def test_not_yet(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), QUIET)
 def test_quiet_messages(text: str, expected: list[Change]) -> None:
+    test_modality(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), CAUSES)
+def test_causes_and_conditions(text: str, expected: list[Change]) -> None:
     test_modality(text, expected)

@@ -239,10 +239,12 @@ CONTRASTS: list[tuple[str, list[Change]]] = [
 """A plan that was, then the present set against it ("now", "but", "will be"): the new
 amount is the change; the old plan alone is none."""
 NOT_YET: list[tuple[str, list[Change]]] = [
+    ("inspection within the first 2 hours", [dl("T14", 2)]),
+    ("the painting has to be finished within 4 hours", [dl("T13", 4)]),
     ("Joe: should we delay the wiring?\nKim: yes, by an hour", [shift("T12", 1)]),
 ]
-"""Known miss: an answer that gives the amount ("yes, by an hour") to a question asking
-for the change without one."""
+"""Known misses: an answer that gives the amount ("yes, by an hour") to a question asking
+for the change without one; "within N hours" as a deadline (read as a length or asked)."""
 
 
 @pytest.mark.parametrize(("text", "expected"), CASES)

@@ -13,11 +13,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-__all__ = ["Retraction", "retracts", "superseded", "undecided", "unreal"]
+__all__ = ["Retraction", "retracts", "says_no_change", "superseded", "undecided", "unreal"]
 
 _POSSIBLE = re.compile(
     r"\b(?:might|may\s+(?:need|have|be|well|take|slip|end\s+up|also)|worst\s+case|best\s+case"
-    r"|potentially)\b"
+    r"|potentially|in\s+the\s+event\s+(?:of|that))\b"
 )
 """Possibility: "might take 3 hours", "may need to", "worst case".
 "May run / go ahead" permits (an order or clash lifted) and "could take up to" warns of an
@@ -97,6 +97,20 @@ def superseded(text: str, start: int, end: int) -> tuple[int, int] | None:
     was = _WAS.search(text, start, end)
     now = _NOW.search(text, was.end(), end) if was is not None else None
     return None if was is None or now is None else (was.start(), now.start())
+
+
+_NO_CHANGE = re.compile(
+    r"^(?:so\s+|and\s+)?(?:no|nothing)\s+(?:changes?|impact|effect)(?:\s+(?:is\s+|are\s+)?(?:needed"
+    r"|required|necessary|to\s+(?:the\s+)?(?:plan|schedule|programme)|for\s+(?:the\s+)?(?:plan"
+    r"|schedule|programme)|on\s+(?:the\s+)?(?:plan|schedule|programme)))*$"
+)
+
+
+def says_no_change(clause: str) -> bool:
+    """The clause is only "no changes needed (for the plan)": its sentence reports, it
+    changes nothing ("the drilling was quick today, 20 minutes instead of 30, no changes
+    needed")."""
+    return bool(_NO_CHANGE.match(clause.strip()))
 
 
 def undecided(sentence: str) -> bool:

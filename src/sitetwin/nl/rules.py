@@ -36,7 +36,7 @@ from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.fallback import fallback_cues, per_item
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
-from sitetwin.nl.modality import retracts, superseded, undecided, unreal
+from sitetwin.nl.modality import retracts, says_no_change, superseded, undecided, unreal
 from sitetwin.nl.model import About, Clarification, Interpretation
 from sitetwin.nl.numbers import (
     DURATION,
@@ -590,6 +590,13 @@ class _Reader:
         open_ = {c.sentence for c in clauses if undecided(c.text)}
         naming = {v.clause.sentence for v in views if v.tasks or v.robots or v.cues}
         open_ |= {n - 1 for n in open_ - naming}  # "... another hour. Not sure he's right."
+        open_ |= {  # "..., 20 minutes instead of 30, no changes needed": a report
+            c.sentence
+            for c in clauses
+            if any(
+                says_no_change(self.text[a:b]) for a, b in _pieces(self.text, c.start, c.end)[1:]
+            )
+        }
         views = [replace(v, skipped=True) if v.clause.sentence in open_ else v for v in views]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
