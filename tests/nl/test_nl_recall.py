@@ -238,6 +238,24 @@ CONTRASTS: list[tuple[str, list[Change]]] = [
 ]
 """A plan that was, then the present set against it ("now", "but", "will be"): the new
 amount is the change; the old plan alone is none."""
+LIFTED_AND_FLEET: list[tuple[str, list[Change]]] = [
+    ("both cargo robots are down", [count("R1", -2)]),
+    ("the sprayer isn't down any more", [RobotUp(robot="R6-1")]),
+    ("the painting no longer has to wait for the wiring", [undep("T12", "T13")]),
+    ("wiring and painting can be done in any order now", [undep("T12", "T13")]),
+    ("the window install doesn't need the frame move any more", []),
+    ("the conduit install can go ahead without the drilling", [undep("T6", "T7")]),
+    ("scrap the requirement that the wiring waits for the conduit install", [undep("T7", "T12")]),
+    ("the inspection robot is dead, battery gone", [RobotDown(robot="R7-1")]),
+    ("R6-1 out, nozzle blocked", [RobotDown(robot="R6-1")]),
+    ("the second heavy precise arm is being serviced", [count("R2", -1)]),
+    ("lost the sprayer for the day", [RobotDown(robot="R6-1")]),
+    ("the sprayer will be out for the rest of the day", [RobotDown(robot="R6-1")]),
+    ("we're short one cargo robot", [count("R1", -1)]),
+    ("the hired sprayer turned up this morning", [count("R6", 1)]),
+]
+"""Orders lifted ("no longer has to wait", "in any order", "scrap the requirement that"),
+robots up again ("isn't down any more"), down, short, or hired."""
 NOT_YET: list[tuple[str, list[Change]]] = [
     ("inspection within the first 2 hours", [dl("T14", 2)]),
     ("the painting has to be finished within 4 hours", [dl("T13", 4)]),
@@ -278,4 +296,9 @@ def test_not_yet(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), CONTRASTS)
 def test_old_plan_against_new(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), LIFTED_AND_FLEET)
+def test_lifted_orders_and_fleet(text: str, expected: list[Change]) -> None:
     test_recall(text, expected)

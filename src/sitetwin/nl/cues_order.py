@@ -164,6 +164,8 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|no\s+longer|not\s+needed|obsolete|scrapped)\b)"
             r"|\b(?:are|is)\s+(?:now\s+)?independent(?:\s+(?:of|from)\s+(?:each\s+other"
             r"|one\s+another))?\b(?!\s+(?:of|from))"
+            # "wiring and painting can be done in any order now"
+            r"|\b(?:in\s+(?:any|either)\s+order|whichever\s+order|in\s+whatever\s+order)\b"
         ),
     ),
     # --- conflicts: "X and Y can't run at the same time"

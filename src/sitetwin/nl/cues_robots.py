@@ -96,6 +96,16 @@ ROBOT_SPECS: tuple[Spec, ...] = (
             r"|available|running)\b)"
         ),
     ),
+    # "the sprayer isn't down any more", "no longer broken": up again (a bare "isn't down"
+    # may only deny a fault that never was)
+    Spec(
+        Kind.ROBOT_BACK,
+        pattern(
+            r"\b(?:(?:isn't|is\s+not|aren't|are\s+not)\s+(?:down|broken|offline|out\s+of\s+(?:service"
+            r"|action|order))\s+(?:any\s*more|any\s+longer)|(?:is|are)\s+no\s+longer\s+(?:down"
+            r"|broken|offline|out\s+of\s+(?:service|action|order)))\b"
+        ),
+    ),
     Spec(
         Kind.ROBOT_BACK,
         pattern(

@@ -410,6 +410,11 @@ _ANYMORE = re.compile(r"\b(?:any\s*more|no\s+longer|any\s+longer)\b")
 _NEED_NOT = re.compile(
     r"\b(?:don't|do\s+not|doesn't|does\s+not|won't|no\s+need|needn't)\s+(?:need|have|want|require)?"
 )
+_LIFTED = re.compile(
+    r"\b(?:scrap|drop|remove|cancel|lift|delete|get\s+rid\s+of|forget\s+about)\s+(?:the\s+)?"
+    r"(?:requirement|rule|constraint|dependency|dependence|link|condition)\b"
+)
+"""An order named to be lifted: "scrap the requirement that the wiring waits for ..."."""
 _CALL_BACK = re.compile(r"\b(?:call|ring|phone|text|get)\s+(?:you|me|him|her|them|us)\s+back\b")
 _AMOUNT = re.compile(
     r"\d(?!\w*\s*(?:as\s+(?:originally\s+)?planned|as\s+scheduled|as\s+before))"
@@ -1282,8 +1287,13 @@ class _Reader:
         cues = [  # "we don't need X waiting on Y anymore": an order lifted
             replace(c, kind=Kind.DEP_REMOVE)
             if c.kind is Kind.DEP_ADD
-            and _ANYMORE.search(t, c.end, clause.end)
-            and _NEED_NOT.search(t, clause.start, c.start)
+            and (
+                (
+                    _ANYMORE.search(t, c.end, clause.end)
+                    and _NEED_NOT.search(t, clause.start, c.start)
+                )
+                or _LIFTED.search(t, clause.start, c.start)  # "scrap the rule that X waits for Y"
+            )
             else c
             for c in cues
         ]
