@@ -221,6 +221,24 @@ CAUSES: list[tuple[str, list[Change]]] = [
 "unless", "should X fail", "in the event of") does not, nor a report that ends "no changes
 needed". Robots by id, counts added, orders after "once"."""
 
+ROUTINE: list[tuple[str, list[Change]]] = [
+    ("the sprayer is down at the east wall, ready to start", NONE),
+    ("the cargo robot is down on level 1 waiting for the frames", NONE),
+    ("the sprayer was serviced yesterday, all fine", NONE),
+    ("R1-2 will charge at lunch as usual", NONE),
+    ("the camera robot is taking photos of the wiring", NONE),
+    ("sprayer running a bit low on paint but fine", NONE),
+    ("the inspection robot had a glitch but rebooted itself, no downtime", NONE),
+    ("is the second cargo robot still coming tomorrow?", NONE),
+    ("the painting crew starts at hour 3 as usual", NONE),
+    ("the drilling took 30 minutes, exactly as planned", NONE),
+    ("wiring ongoing, should finish on time", NONE),
+    ("two hours into the wiring and all good", NONE),
+    ("the delivery driver was 10 minutes late but it didn't affect anything", NONE),
+]
+"""Robots and work going on as usual: "down at the east wall" (a place), "charges at lunch
+as usual", serviced, rebooted with no downtime, on time."""
+
 
 @pytest.mark.parametrize(("text", "expected"), MIXED)
 def test_mixed_messages(text: str, expected: list[Change]) -> None:
@@ -240,4 +258,9 @@ def test_quiet_messages(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), CAUSES)
 def test_causes_and_conditions(text: str, expected: list[Change]) -> None:
+    test_modality(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), ROUTINE)
+def test_routine_is_no_change(text: str, expected: list[Change]) -> None:
     test_modality(text, expected)

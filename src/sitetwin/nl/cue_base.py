@@ -16,6 +16,7 @@ from sitetwin.nl.numbers import CLOCK, DURATION, FACTOR, NUMBER, TIME_OR_DURATIO
 from sitetwin.nl.prefilter import required_literals
 
 __all__ = [
+    "AT_PLACE",
     "CANT",
     "CON",
     "DEP",
@@ -125,6 +126,14 @@ RUN = (
     r"(?:run|running|happen|happening|done|do|performed|perform|carried\s+out|take\s+place|work"
     r"|worked|go|overlap|scheduled|executed|proceed|occur)"
 )
+
+
+AT_PLACE = (
+    r"\s+(?:at|on|in|by|near)\s+(?:the\s+)?(?:(?:east|west|north|south|ground|top|bottom|far"
+    r"|back|front|lower|upper)\s+)?(?:level|floor|wall|bay|corridor|room|yard|gate|entrance"
+    r"|basement|stairwell|end|side|corner|area|zone)\b"
+)
+"""A place after "down" ("down at the east wall", "down on level 1"): where a robot is."""
 
 
 _NEEDS = re.compile(r"\(\?P<v>§(TD|TP|D|F)\)")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from sitetwin.nl.cue_base import Kind, R, Spec, pattern
+from sitetwin.nl.cue_base import AT_PLACE, Kind, R, Spec, pattern
 
 __all__ = ["ROBOT_SPECS"]
 
@@ -12,7 +12,8 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         R,
         pattern(
             r"\b(?:(?<!slow\s)(?<!slowed\s)(?<!calm\s)(?<!put\s)(?<!set\s)(?<!sit\s)(?<!lay\s)"
-            r"(?<!laid\s)(?<!shut\s)(?<!upside\s)(?<!written\s)(?<!wrote\s)down|shut\s+down"
+            r"(?<!laid\s)(?<!shut\s)(?<!upside\s)(?<!written\s)(?<!wrote\s)down"
+            rf"(?!{AT_PLACE})|shut\s+down"  # "down at the east wall": where it is, not a fault
             r"|out\s+of\s+(?:service|order|action|commission|power|battery|charge|juice)"
             r"|broken(?:\s+down)?|broke(?:\s+down)?|breaks?\s+down|offline|inoperable|inoperative"
             r"|unavailable|not\s+(?:be\s+)?available|no\s+longer\s+(?:be\s+)?available|damaged|malfunction(?:ing|ed|s)?"

@@ -17,7 +17,7 @@ from functools import lru_cache
 
 from rapidfuzz.distance import OSA
 
-from sitetwin.nl.cue_base import Cue, Kind
+from sitetwin.nl.cue_base import AT_PLACE, Cue, Kind
 from sitetwin.nl.keys import slip
 from sitetwin.nl.mentions import RobotMention, TaskMention
 from sitetwin.nl.numbers import (
@@ -242,12 +242,13 @@ def _of_robots(
 
 
 _FROM_PLACE = re.compile(r"\b(?:from|off|out\s+of)\s+(?:the\s+|our\s+|a\s+)?$")
+_AT_PLACE = re.compile(AT_PLACE)
 _CHARGED = frozenset({"charged", "serviced", "repaired", "calibrated"})
 
 
 def _down(text: str, start: int, tok: Token) -> bool:
     """A down word that says so: not "charged" (done), not "*from the* depot" (arriving)."""
-    if tok.text in _CHARGED:
+    if tok.text in _CHARGED or (tok.text == "down" and _AT_PLACE.match(text, tok.end)):
         return False
     return not _FROM_PLACE.search(text, start, tok.start)
 

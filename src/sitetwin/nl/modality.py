@@ -33,9 +33,11 @@ _NOW = re.compile(r"\b(?:now|but|instead|actually)\b")
 _ELSEWHERE = re.compile(
     r"\b(?:next\s+(?:week|month|monday|tuesday|wednesday|thursday|friday|job|project|phase)"
     r"|(?:on|at)\s+the\s+(?:other|next|previous|last|old)\s+(?:job|site|project|block)"
-    r"|on\s+(?:another|a\s+different)\s+(?:job|site|project|block))\b"
+    r"|on\s+(?:another|a\s+different)\s+(?:job|site|project|block)"
+    r"|as\s+(?:usual|always|normal|every\s+day)|like\s+every\s+day)\b"
 )
-"""Another time or place than the plan's: "next week", "on the other block" (a site named
+"""Another time or place than the plan's, or every day's routine: "next week", "on the
+other block", "charges at lunch as usual" (a site named
 by its own name may be this one: "For the catalogue job: ...")."""
 _PROPOSED = re.compile(
     r"\b(?:i\s+(?:would\s+)?(?:suggest|propose|recommend)|(?:my\s+)?(?:suggestion|proposal)\s*:"

@@ -1332,9 +1332,10 @@ class _Reader:
         """The cue is only possible, proposed or denied (``modality``): a marker in its own
         piece of the clause, or in an earlier piece that names no task of its own ("worst
         case, ...", "Proposal: ..."); "painting might slip, the wiring takes 3 h" states one."""
-        pieces = _pieces(self.text, clause.start, cue.end)
-        *before, own = pieces
-        if unreal(self.text[own[0] : own[1]]):
+        pieces = _pieces(self.text, clause.start, clause.end)
+        before = [p for p in pieces if p[1] <= cue.start]
+        own = next((p for p in pieces if p[1] > cue.start), (cue.start, cue.end))
+        if unreal(self.text[own[0] : max(own[1], cue.end)]):  # "... at lunch as usual"
             return True
         return any(
             unreal(self.text[a:b]) and not any(a <= m.start < b for m in tasks) for a, b in before
