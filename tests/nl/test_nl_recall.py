@@ -256,6 +256,15 @@ LIFTED_AND_FLEET: list[tuple[str, list[Change]]] = [
 ]
 """Orders lifted ("no longer has to wait", "in any order", "scrap the requirement that"),
 robots up again ("isn't down any more"), down, short, or hired."""
+DELIVERIES: list[tuple[str, list[Change]]] = [
+    ("the duct delivery is running an hour late", [shift("T5", 1)]),
+    ("conduit won't arrive till hour 2", [es("T1", 2)]),
+    ("the window frames are stuck in traffic, 45 min late", [shift("T2", 0.75)]),
+    ("the windows got here early, half an hour ahead", [shift("T3", -0.5)]),
+    ("the conduit is here on time", []),
+    ("the frames should arrive an hour late, the driver confirmed", [shift("T2", 1)]),
+]
+"""Deliveries late, early or held: the move of what is delivered."""
 NOT_YET: list[tuple[str, list[Change]]] = [
     ("inspection within the first 2 hours", [dl("T14", 2)]),
     ("the painting has to be finished within 4 hours", [dl("T13", 4)]),
@@ -301,4 +310,9 @@ def test_old_plan_against_new(text: str, expected: list[Change]) -> None:
 
 @pytest.mark.parametrize(("text", "expected"), LIFTED_AND_FLEET)
 def test_lifted_orders_and_fleet(text: str, expected: list[Change]) -> None:
+    test_recall(text, expected)
+
+
+@pytest.mark.parametrize(("text", "expected"), DELIVERIES)
+def test_deliveries(text: str, expected: list[Change]) -> None:
     test_recall(text, expected)
