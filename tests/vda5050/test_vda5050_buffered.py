@@ -109,6 +109,32 @@ def test_whole_publishes_and_pubacks_are_read_straight_from_the_buffer() -> None
         peer.close()
 
 
+def test_in_paho_thread_a_reads_pubacks_leave_as_one_packet_of_its_queue() -> None:
+    """``buffer_writes=False`` (the adapter's paho thread): writes go out as paho writes them,
+    and the PUBACKs of everything one ``loop_read`` took are one packet of paho's queue."""
+    ours, peer = socket.socketpair()
+    ours.setblocking(False)
+    client = BufferedClient(CallbackAPIVersion.VERSION2, client_id="t", buffer_writes=False)
+    client._sock = ours
+    client._state = _ConnectionState.MQTT_CS_CONNECTED
+    got: list[bytes] = []
+    client.on_message_data = lambda _topic, payload: got.append(payload)
+    try:
+        peer.sendall(b"".join(_publish_packet(b"a/state", b"%d" % i, i + 1) for i in range(3)))
+        time.sleep(0.05)
+        client.loop_read()  # max_packets 1, but it takes all that came
+        assert got == [b"0", b"1", b"2"] and not client.buffered
+        assert [p["packet"] for p in client._out_packet] == [
+            b"\x40\x02\x00\x01\x40\x02\x00\x02\x40\x02\x00\x03"
+        ]
+        client.loop_write()
+        assert not client.pending and not client._out_packet
+        assert peer.recv(64) == b"\x40\x02\x00\x01\x40\x02\x00\x02\x40\x02\x00\x03"
+    finally:
+        ours.close()
+        peer.close()
+
+
 def test_a_full_socket_keeps_the_rest_until_the_peer_reads() -> None:
     ours, peer = socket.socketpair()
     ours.setblocking(False)

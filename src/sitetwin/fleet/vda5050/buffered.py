@@ -19,9 +19,11 @@ not wholly read yet) goes through paho as before.
 The buffered bytes are the socket's: a closed socket drops them, after a last try to send what
 is pending (paho closes the socket right after writing a DISCONNECT). A selector cannot see
 these bytes: ``loop_read`` reads until the buffer is empty. For paho's own network thread
-(``buffer_writes=False``) only the reading is buffered. Overrides paho 2.2's private
-``_sock_recv``, ``_sock_send``, ``_sock_close``, ``_packet_read`` and ``_handle_on_message``
-(paho-mqtt is pinned to that version).
+(``buffer_writes=False``) only the reading is buffered, and the PUBACKs of one ``loop_read``
+join paho's write queue as one packet (one ``send`` for a burst's states, not one each).
+
+Overrides paho 2.2's private ``_sock_recv``, ``_sock_send``, ``_sock_close``, ``_packet_read``
+and ``_handle_on_message`` (paho-mqtt is pinned to that version).
 """
 
 from __future__ import annotations
@@ -62,6 +64,8 @@ class BufferedClient(mqtt.Client):
         self._rbuf = b""
         self._rpos = 0
         self._wbuf = bytearray()
+        self._acks = bytearray()
+        """PUBACKs of the current ``loop_read`` (``buffer_writes=False``)."""
         self.on_message_data: Callable[[str, bytes], None] | None = None
         """Takes each message as (topic, payload) instead of paho's ``on_message``."""
 
@@ -90,6 +94,21 @@ class BufferedClient(mqtt.Client):
         rc = super().loop_read(max_packets)
         while rc == MQTTErrorCode.MQTT_ERR_SUCCESS and self._sock is not None and self.buffered:
             rc = super().loop_read(max_packets)
+        if self._acks:
+            # paho's thread: the read's PUBACKs as one packet of paho's queue, one ``send``
+            acks, self._acks = self._acks, bytearray()
+            if self._sock is not None:
+                self._out_packet.append(
+                    {
+                        "command": _PUBACK,
+                        "mid": 0,
+                        "qos": 1,
+                        "pos": 0,
+                        "to_process": len(acks),
+                        "packet": acks,
+                        "info": None,
+                    }
+                )
         return rc
 
     def _sock_send(self, buf: bytes | bytearray) -> int:
@@ -211,16 +230,6 @@ class BufferedClient(mqtt.Client):
             puback = bytes((_PUBACK, 2, body[name_end], body[name_end + 1]))
             if self.buffer_writes:
                 self._wbuf += puback  # the owner flushes ``pending``
-            else:  # paho's queue, which its thread writes next (no wake-up byte: we are it)
-                self._out_packet.append(
-                    {
-                        "command": _PUBACK,
-                        "mid": body[name_end] << 8 | body[name_end + 1],
-                        "qos": 1,
-                        "pos": 0,
-                        "to_process": 4,
-                        "packet": puback,
-                        "info": None,
-                    }
-                )
+            else:
+                self._acks += puback  # queued at the end of ``loop_read``
         return MQTTErrorCode.MQTT_ERR_SUCCESS
