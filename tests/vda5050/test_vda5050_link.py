@@ -108,7 +108,7 @@ def test_a_will_made_afresh_is_made_for_every_connect(
     """A VDA 5050 will carries a headerId and a timestamp; the one a vehicle leaves after a
     broker restart must be made for that connection, not be the first connection's again."""
 
-    async def main() -> list[bytes]:
+    async def main() -> tuple[list[bytes], bytes]:
         wills: list[bytes] = []
         base = f"{new_interface()}/v2/test"
         master = Link(
@@ -140,10 +140,11 @@ def test_a_will_made_afresh_is_made_for_every_connect(
         await vehicle.abort()
         await settle(lambda: bool(wills), 10)
         await master.close()
-        assert made == [b"will 1", b"will 2"]
-        return wills
+        assert made[0] == b"will 1" and len(made) >= 2  # (one per attempt while it was down)
+        return wills, made[-1]
 
-    assert asyncio.run(main()) == [b"will 2"]
+    wills, last = asyncio.run(main())
+    assert wills == [last], "the will of the connection that broke, not the first one's"
 
 
 def test_the_emulator_runs_its_fleet_without_a_network_thread_per_vehicle(
