@@ -80,6 +80,15 @@ ROBOT_SPECS: tuple[Spec, ...] = (
         ),
         strong=True,
     ),
+    # "+1 crgo bot from yard": a sign opening the note, before the robot it adds
+    Spec(
+        Kind.ROBOT_ADDED,
+        pattern(
+            r"(?:^|(?<=[\n(:;]\s)|(?<=[\n(:;]))\+\s?(?P<v>[1-9])(?![\d.,:])"
+            r"(?=\s+(?!(?:h|hrs?|hours?|mins?|minutes?|m|days?|shifts?|weeks?)\b)[a-z])"
+        ),
+        strong=True,
+    ),
     # "sprayer x2 from tomorrow", "R3 x2 now": a robot and how many of it there are
     Spec(
         Kind.ROBOT_TOTAL,

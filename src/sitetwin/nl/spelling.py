@@ -24,6 +24,7 @@ from sitetwin.nl.cues import cue_words
 from sitetwin.nl.homophones import sound_alikes
 from sitetwin.nl.keys import slip
 from sitetwin.nl.lexicon import GENERIC, NOT_TYPOS, PHRASE_END, STOP
+from sitetwin.nl.shorthand import shorthand
 from sitetwin.nl.text import canon, synonym_words
 from sitetwin.nl.units import implied_minutes
 
@@ -116,7 +117,13 @@ def repair(text: str, known: Iterable[str] = ()) -> Repaired:
     """``text`` (normalised) with misspelt cue words replaced; ``known`` words stay."""
     keep = frozenset(known) | _ENGLISH | NOT_TYPOS | GENERIC | PHRASE_END | STOP
     keep = keep | synonym_words()
-    edits = [*sound_alikes(text), *plan_hours(text), *implied_minutes(text), *_apostrophes(text)]
+    edits = [
+        *sound_alikes(text),
+        *shorthand(text),
+        *plan_hours(text),
+        *implied_minutes(text),
+        *_apostrophes(text),
+    ]
     heard = [(s, e) for s, e, _ in edits]
     for m in _WORD_RE.finditer(text):
         if any(s <= m.end() and m.start() <= e for s, e in heard):

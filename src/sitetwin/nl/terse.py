@@ -20,11 +20,11 @@ __all__ = ["terse_cues"]
 _AMOUNT = rf"(?P<d>{DURATION})|(?P<f>{FACTOR}|double\s+the\s+time)"
 _GAP = re.compile(
     r"\s*(?:[:=~]|-+>?|\u2192|\s-\s)?\s*(?:(?:now|approx\.?|about|around|roughly|is|will\s+be"
-    r"|should\s+be)\s+)?$"
+    r"|should\s+be|dur\.?|duration)\s+)?$"
 )
 _END = re.compile(
     r"(?P<x>\s+(?:extra|more|longer|over|less|shorter|total|in\s+total))?"
-    r"\s*(?:$|[,;.!)]|\band\b|\bthen\b|\beach\b)"
+    r"\s*(?:$|[,;.!()]|\band\b|\bthen\b|\beach\b)"
 )
 
 

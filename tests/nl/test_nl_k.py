@@ -1,0 +1,66 @@
+"""Classes of message the k corpus showed the rules missing, in phrasings of our own.
+
+Night-shift shorthand is written out before the cues are read: vowel-less words ("drll",
+"cndt", "wrng", "glz", "frm", "insp", "crgo", "wndw", "dwn", "dly"), *h5* for hour 5,
+*b4* for before, *dl* for deadline, *set2* for set 2, and a bare number after a delay word
+("dly 30") is minutes; "ok again" of a robot is the robot back, and "+1 crgo bot" opening a
+note is one more of it. A terse length may say *dur* ("insp dur 1h") and be followed by its
+reason in brackets. A decimal comma after *hour* ("from the hour 2,5") is a point.
+None of these texts is in the corpora: they test the class, not the corpus message it came
+from.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from nl_catalogues import case_study
+
+from sitetwin.bench.narratives.messages import paper_keys
+from sitetwin.changes import (
+    AddConflict,
+    Change,
+    RobotCount,
+    RobotDown,
+    SetDeadline,
+    SetDuration,
+    SetEarliestStart,
+    ShiftStart,
+)
+from sitetwin.nl import interpret
+
+
+def _keys(changes: list[Change]) -> Counter[object]:
+    return Counter(paper_keys(changes, case_study()))
+
+
+SHORTHAND: list[tuple[str, list[Change]]] = [
+    ("wrng dly 20 (crew late)", [ShiftStart(task="T12", hours=20 / 60)]),
+    ("cndt inst 1h45", [SetDuration(task="T7", hours=1.75)]),
+    ("R6 dwn since 02:30 (pump)", [RobotDown(robot="R6-1")]),
+    ("R7 ok again 04:10", [RobotCount(robot_type="R7", delta=1)]),
+    ("+1 crgo bot from the depot", [RobotCount(robot_type="R1", delta=1)]),
+    ("drll not b4 h3", [SetEarliestStart(task="T6", hours=3)]),
+    ("wrng done by h8", [SetDeadline(task="T12", hours=8)]),
+    ("insp dl h6", [SetDeadline(task="T14", hours=6)]),
+    ("no glz set2 during paint", [AddConflict(tasks=("T9.2", "T13"))]),
+    ("frm set2 inst 50m", [SetDuration(task="T8.2", hours=50 / 60)]),
+    (
+        "paint dur 1h30 (2nd coat), drll 45m",
+        [
+            SetDuration(task="T13", hours=1.5),
+            SetDuration(task="T6", hours=0.75),
+        ],
+    ),
+    (
+        "Wiring is possible only from the hour 2,5, before that the room is closed.",
+        [SetEarliestStart(task="T12", hours=2.5)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SHORTHAND)
+def test_night_shift_shorthand(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
