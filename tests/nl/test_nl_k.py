@@ -64,3 +64,65 @@ SHORTHAND: list[tuple[str, list[Change]]] = [
 def test_night_shift_shorthand(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+HEARD: list[tuple[str, list[Change]]] = [
+    (
+        "the age vac duck install is going to start an hour late",
+        [ShiftStart(task="T11", hours=1)],
+    ),
+    ("are too one is down the suction cup split", [RobotDown(robot="R2-1")]),
+    ("the duct materials cannot go up before hour too", [SetEarliestStart(task="T4", hours=2)]),
+    ("there are two cargo robots on site and all is well", []),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), HEARD)
+def test_names_a_dictation_misheard(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+ROBOT_IDS: list[tuple[str, list[Change]]] = [
+    (
+        "cargo one and cargo two both went down at the lift",
+        [RobotCount(robot_type="R1", delta=-2)],
+    ),
+    ("sprayer one is down, nozzle blocked", [RobotDown(robot="R6-1")]),
+    (
+        "r one dash one is down no correction r one dash two is down r one dash one is fine",
+        [RobotDown(robot="R1-2")],
+    ),
+    ("on floor two the sprayer is back online", [RobotCount(robot_type="R6", delta=1)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), ROBOT_IDS)
+def test_a_robot_by_its_number(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+THREADS: list[tuple[str, list[Change]]] = [
+    (
+        "[Slack, newest first]\nPM: ok go with hour 8 then\n"
+        "Sparks: hour 7 is tight, hour 8 is doable\nPM: wiring must be done by hour 7",
+        [SetDeadline(task="T12", hours=8)],
+    ),
+    (
+        "[Teams, newest first]\nAli: fine, 20 min late then\n"
+        "Bo: the conduit delivery is 10 min late\nAli: the driver says more like 20",
+        [ShiftStart(task="T1", hours=20 / 60)],
+    ),
+    (
+        "Jo: drilling can't start before hour 3\nPM: make it hour 2, the room is free by then\n"
+        "Jo: ok",
+        [SetEarliestStart(task="T6", hours=2)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), THREADS)
+def test_what_a_thread_settles_on(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -15,12 +15,15 @@ from sitetwin.nl.link_index import LinkIndex, Word
 from sitetwin.nl.mentions import RobotMention
 from sitetwin.nl.numbers import COUNT, Count, parse_count, parse_ordinal
 from sitetwin.nl.robot_nouns import LIGHT, PAIR_OF_GRIPPERS, implied
+from sitetwin.nl.robot_numbers import numbered_robot
 from sitetwin.nl.text import Token, canon, tokenize
 
 __all__ = ["RobotLinks"]
 
 _COUNT_BEFORE = re.compile(
     r"(?:\b(?P<more>another|an?\s+(?:extra|additional|further)|a\s+further)\s+(?=\S+\s))?"
+    r"(?<!\blevel\s)(?<!\bfloor\s)(?<!\bstorey\s)(?<!\bzone\s)(?<!\bbay\s)(?<!\broom\s)"
+    r"(?<!\bgate\s)(?<!\barea\s)"  # "from level three the inspection robot": a place
     rf"(?:(?P<count>{COUNT})\s+(?:(?P<more2>more|extra|additional)\s+)?)?(?:of\s+)?"
     r"(?:(?:the|our|my|these|those|its|their)\s+)?"
     r"(?:(?P<add>more|additional|extra|new|spare|further|replacement|second|third|fourth"
@@ -127,7 +130,19 @@ class RobotLinks(LinkIndex):
         words = self._words_in(text, start, end, taken, tokens)
         found.extend(self._named(text, start, end, words, taken, headless=True))
         found.sort(key=lambda m: m.start)
-        return _appositions(text, found)
+        return _appositions(text, [self._numbered(text, end, m) for m in found])
+
+    def _numbered(self, text: str, end: int, m: RobotMention) -> RobotMention:
+        """ "cargo one", "crgo 2 back": a type name with a fleet number after it is that
+        robot (``numbered_robot``)."""
+        if m.robot is not None or m.robot_type is None or m.count is not None:
+            return m
+        ids = {rid for rid, _, _ in self._robot_ids}
+        said = numbered_robot(text, m.end, end, m.robot_type, ids)
+        if said is None:
+            return m
+        rid, e = said
+        return RobotMention(m.start, e, rid, m.robot_type, (m.robot_type,), None, False, False, 1.0)
 
     def _swallow_noun(self, text: str, pos: int, end: int) -> int:
         """Extend an id mention over a following robot noun ("R2 robots")."""

@@ -34,6 +34,7 @@ from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.fallback import fallback_cues, per_item
+from sitetwin.nl.fine_again import fine_after_all
 from sitetwin.nl.lexicon import GENERIC
 from sitetwin.nl.linking import Linker, RobotMention, TaskMention, linker_for
 from sitetwin.nl.modality import retracts, says_no_change, superseded, undecided, unreal
@@ -51,9 +52,11 @@ from sitetwin.nl.numbers import (
     parse_timepoint,
 )
 from sitetwin.nl.quotes import quoted_spans
+from sitetwin.nl.settle import agreed_point
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
+from sitetwin.nl.threads import oldest_first
 from sitetwin.nl.unsure import says_unsure
 
 __all__ = ["interpret_rules"]
@@ -144,6 +147,8 @@ _IMPERATIVE = re.compile(
     r"^(?:do|complete|finish|schedule|put|make|start|begin|run|perform|get|plan|have|keep|let"
     r"|hold|wait|pause)\b"
 )
+_NOTATION = re.compile(r"→|->|=>|\bfs\b")
+"""A planner's notation for a link: an arrow or "FS" between two task names."""
 _PAST = re.compile(
     r"\b(?:yesterday|last\s+(?:week|time|month|year|night|job|project|shift)|previously"
     r"|in\s+the\s+past|on\s+the\s+(?:last|previous)\s+(?:job|project|site)|usually|normally"
@@ -536,7 +541,7 @@ class _Reader:
 
     def __post_init__(self) -> None:
         self.linker = linker_for(self.project)
-        self._repaired = repair(normalise(self.original), self.linker.known_words)
+        self._repaired = oldest_first(repair(normalise(self.original), self.linker.known_words))
         self.text = self._repaired.text
         self._verb_canons = self.linker.verb_canons
 
@@ -620,6 +625,8 @@ class _Reader:
                 view = views[i] = self._delivery_of(view, history)
             if self._vague is not None and not (view.tasks or view.robots):
                 view = views[i] = self._amount_for_vague(view)
+            if not (view.tasks or view.robots or view.cues) and self._settled_point(view.clause):
+                continue  # "PM: make it hour 2": its "it" is the hour, not a task
             ante = _antecedent(named, self._verb_canons, self.text)
             carried = False
             if ante and (not (view.tasks or view.robots) or self._verb_of_pronoun(view)):
@@ -652,6 +659,7 @@ class _Reader:
             last = self._last or last
             history.extend(view.tasks)
             named.extend(_named(view))
+        self.out = fine_after_all(self.text, self.out, self._repaired.span)
 
     def _retract(self, view: _ClauseView) -> None:
         """ "never mind", "ignore what I said about the drilling", "wrong site, disregard":
@@ -1151,6 +1159,8 @@ class _Reader:
         for the one last asked about ("can we push wiring 2 hrs?")."""
         if len(_SPEAKER.findall(self.text)) < 2:
             return
+        if self._settled_point(clause):
+            return
         m = _AGREED.fullmatch(self.text, clause.start, clause.end)
         if m is None:
             return
@@ -1178,6 +1188,33 @@ class _Reader:
             if new == change:
                 return
             self.emit(new, (clause.start, clause.end), drafts[-1].confidence * CARRIED)
+
+    def _settled_point(self, clause: Clause) -> bool:
+        """ "ok go with hour 6 then": the hour the thread settles on for the last deadline
+        or earliest start said, or asked about (``settle``)."""
+        if len(_SPEAKER.findall(self.text)) < 2:
+            return False
+        drafts = [d for d in self.out if isinstance(d, Draft)]
+        last = drafts[-1].change if drafts else None
+        asked = self._asked
+        if not isinstance(last, SetDeadline | SetEarliestStart) and asked is None:
+            return False
+        hours = agreed_point(self.text, clause.start, clause.end)
+        if hours is None:
+            return False
+        span = (clause.start, clause.end)
+        if isinstance(last, SetDeadline | SetEarliestStart):
+            if last.hours != hours:
+                self.emit(last.model_copy(update={"hours": hours}), span, drafts[-1].confidence)
+            return True
+        assert asked is not None
+        cue = next((q for q in asked.cues if q.kind in (Kind.DEADLINE, Kind.EARLIEST)), None)
+        tids = [t for mm in asked.tasks if not mm.ambiguous for t in mm.targets]
+        if cue is None or len(tids) != 1:
+            return False
+        self._asked = None
+        self._subject_change(replace(cue, value=hours), tids[0], span, BASE_CONFIDENCE)
+        return True
 
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given ("no -
@@ -1319,7 +1356,12 @@ class _Reader:
         asked = clause.question or bool(opens and _INTERROGATIVE.match(body))  # not "..., will be"
         supposed = not request and bool(_HYPOTHETICAL.search(_POLITE_IF.sub(" ", body)))
         skipped = (asked and not _POLITE.search(body)) or supposed or bool(_DROPPED.search(body))
-        skipped = skipped or bool(_PAST.search(body) and _PAST_VERB.search(body))
+        past = _PAST.search(body) and _PAST_VERB.search(body)
+        if past and cues:  # "Remove logic A → B: frames were pre-staged yesterday": the why
+            colon = body.find(":", max(c.end for c in cues) - clause.start)
+            if colon >= 0:
+                past = _PAST.search(body, 0, colon) and _PAST_VERB.search(body, 0, colon)
+        skipped = skipped or bool(past)
         if unreal(body) and not (request or _POLITE.search(body) or _CORRECTION.search(body)):
             real = [c for c in cues if not self._unreal_at(clause, c, tasks)]
             skipped = skipped or not real  # "might take 3 h"; not "appreciated if ... could"
@@ -1682,6 +1724,9 @@ class _Reader:
             return
         left = self._group(tasks, before[-1], leftwards=True) if not carried else before
         right = self._group(tasks, after[0], leftwards=False)
+        notation = bool(_NOTATION.search(self.text, cue.start, cue.end))
+        if notation:  # "Painting FS wiring, inspection last": one name each side
+            left, right = left[-1:], right[:1]
         for m in (*left, *right):
             if m.ambiguous:
                 self.ask_task(m)
@@ -1694,12 +1739,33 @@ class _Reader:
         conf *= min(m.confidence for m in (*left, *right)) * (CARRIED if carried else 1.0)
         for p in (t for m in preds for t in m.targets):
             for s in (t for m in succs for t in m.targets):
-                if p == s:
+                if p == s or (notation and self._noted(cue, p, s)):
                     continue
                 if cue.kind is Kind.DEP_ADD:
                     self.emit(AddDependency(task=p, successor=s), span, conf)
                 else:
                     self.emit(RemoveDependency(task=p, successor=s), span, conf)
+
+    def _unsay(self, kind: type[Change], clause: Clause) -> None:
+        """The words' reading of a link goes where the clause's notation states it exactly
+        ("they needn't wait for the conduit (own tray): drop T7 → T12")."""
+        s, e = self._repaired.span(clause.start, clause.end)
+        self.out = [
+            d
+            for d in self.out
+            if not (isinstance(d, Draft) and isinstance(d.change, kind) and s <= d.span[0] < e)
+        ]
+
+    def _noted(self, cue: Cue, pred: str, succ: str) -> bool:
+        """A link in a planner's notation ("Adding FS: T14 → T12") that the message already
+        said in words, or a bare "A FS B" whose reverse is the plan's link ("Painting FS
+        wiring"): the notation restates it."""
+        said = [d.change for d in self.out if isinstance(d, Draft)]
+        if cue.kind is Kind.DEP_ADD:
+            if self.text[cue.start : cue.end] == "fs" and succ in self.project.tasks[pred].after:
+                return True
+            return AddDependency(task=pred, successor=succ) in said
+        return RemoveDependency(task=pred, successor=succ) in said
 
     # -------------------------------------------------------------- pairs of tasks
 
@@ -1713,7 +1779,18 @@ class _Reader:
         conf: float,
         history: Sequence[TaskMention] = (),
     ) -> None:
-        mentions = [m for m in view.tasks if m.start >= lo and m.end <= hi]
+        mentions = [
+            m
+            for m in view.tasks
+            if m.start >= lo
+            and m.end <= hi
+            # "*Drop* T6 → T7": an unclear name inside the cue is the cue's own verb
+            and not (m.ambiguous and cue.start <= m.start and m.end <= cue.end)
+        ]
+        colon = self.text.find(":", cue.end, hi)
+        named = [m for m in mentions if colon < 0 or m.end <= colon]
+        if colon >= 0 and sum(max(1, len(m.targets)) for m in named) >= 2:
+            mentions = named  # "Remove logic A → B: <why>": the pair is the heading's
         it = _PRONOUN.search(self.text, view.clause.start, cue.start)
         if it and it.group().startswith("they") and prev is not None and len(prev.tasks) >= 2:
             # "one crew for A and B, so they can't run together": they are A and B
@@ -1752,10 +1829,14 @@ class _Reader:
                 self.emit(RemoveConflict(tasks=(a, b)), span, conf)
             else:
                 tasks = self.project.tasks
-                if a in tasks[b].after:
-                    self.emit(RemoveDependency(task=a, successor=b), span, conf)
-                elif b in tasks[a].after:
-                    self.emit(RemoveDependency(task=b, successor=a), span, conf)
+                p, q = (a, b) if a in tasks[b].after else (b, a)
+                if p not in tasks[q].after:
+                    continue
+                if _NOTATION.search(self.text, cue.start, cue.end):
+                    if self._noted(cue, p, q):
+                        continue  # "don't need to wait for the conduit: drop T7 → T12"
+                    self._unsay(RemoveDependency, view.clause)
+                self.emit(RemoveDependency(task=p, successor=q), span, conf)
 
     # ------------------------------------------------------------------------ robots
 

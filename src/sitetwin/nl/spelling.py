@@ -21,6 +21,7 @@ from rapidfuzz.distance import OSA
 
 from sitetwin.nl.clock import plan_hours
 from sitetwin.nl.cues import cue_words
+from sitetwin.nl.heard import misheard_names
 from sitetwin.nl.homophones import sound_alikes
 from sitetwin.nl.keys import slip
 from sitetwin.nl.lexicon import GENERIC, NOT_TYPOS, PHRASE_END, STOP
@@ -120,6 +121,7 @@ def repair(text: str, known: Iterable[str] = ()) -> Repaired:
     edits = [
         *sound_alikes(text),
         *shorthand(text),
+        *misheard_names(text),
         *plan_hours(text),
         *implied_minutes(text),
         *_apostrophes(text),
