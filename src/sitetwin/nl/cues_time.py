@@ -155,7 +155,8 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         D,
         pattern(
-            r"(?:,|;|\s-+|\bbut)\s*(?:it(?:'s|\s+is)\s+|it\s+)?(?:now|will\s+be|'ll\s+be)\s+(?:at\s+)?"
+            r"(?:,|;|\s-+|\bbut|\band)\s*(?:it(?:'s|\s+is)\s+|its\s+|it\s+)?"
+            r"(?:now|will\s+be|'ll\s+be|going\s+to\s+be|gonna\s+be)\s+(?:at\s+)?"
             r"§H(?P<v>§D)(?!\s+(?:late|later|early|earlier|behind|ahead|delay|longer|more|extra"
             r"|less|shorter|before|after|from|of|in|into))"
         ),
@@ -225,7 +226,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         S,
         pattern(
             r"(?P<v>§D)\s+(?:late|later|behind(?:\s+schedule)?|delay|delayed|overdue"
-            r"|after\s+(?:schedule|plan))\b"
+            r"|after\s+(?:the\s+)?(?:schedule|plan|planning|programme))\b"
         ),
     ),
     Spec(
@@ -287,6 +288,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         pattern(
             r"(?P<v>§D)\s+(?:early|earlier|ahead(?:\s+of\s+schedule)?|sooner|in\s+advance"
             r"|before\s+schedule|before\s+than\s+(?:planned|scheduled|foreseen|expected)"
+            r"|before\s+the\s+(?:plan|planning|schedule|programme)"  # "30 minutes before the plan"
             r"|before(?=\s*(?:$|[,;.])))\b"
         ),
         sign=-1,
@@ -321,7 +323,7 @@ TIME_SPECS: tuple[Spec, ...] = (
     Spec(
         E,
         pattern(
-            rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|arrive"
+            rf"\b(?:{CANT}|unable\s+to|only)\s+(?:be\s+)?(?:(?:start|started|begin|begun|commence|arrive"
             r"|delivered|available|ready|proceed|go\s+ahead|happen|there|here|on\s+site|come"
             r"|get\s+here|get\s+there|make\s+it|show\s+up|turn\s+up)\s+)?"
             r"(?:until|till|til|before|b4)\s+§H(?P<v>§TD)(?!\s+(?:later|after|behind|past))"
@@ -352,6 +354,8 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(E, pattern(r"\bearliest\s+start\b[^;]{0,40}?\b(?:is|at|of|to|be)\s+(?P<v>§TD)")),
+    # a scheduler's shorthand: "ES h2", "earliest h3", "earliest start on T3 (set 1): h1.5"
+    Spec(E, pattern(r"\b(?:es|earliest(?:\s+start)?)\b(?:[^;:.\n]{0,40}?:)?\s*(?P<v>§TP)")),
     Spec(E, pattern(r"\b(?:not\s+before|no\s+earlier\s+than)\s+(?P<v>§TP)")),
     # "new ETA for the glass is hour 3": it can start no earlier
     Spec(E, pattern(r"\beta\b[^;.]{0,40}?\b(?:is|now|at|of|to|=|:)\s*(?P<v>§TP)")),
@@ -421,6 +425,7 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"|(?:has|have)\s+no\s+deadline|without\s+(?:a\s+)?deadline"
             r"|no\s+(?:more\s+|longer\s+a\s+)?deadline(?=[^;.]{0,50}?\b(?:any\s*more|now|longer)\b)"
             r"|(?:lift|remove|drop|cancel|scrap|waive)\s+the\s+deadline"
+            r"|forget\s+(?:about\s+)?the\s+(?:[a-z0-9.]+\s+){0,3}deadline"
             r"|deadline\b[^;.]{0,40}?\b(?:is|are)\s+no\s+longer\s+(?:needed|required|necessary"
             r"|relevant|applicable|in\s+force))\b"
         ),

@@ -175,13 +175,14 @@ _TIMEPOINT_NAMED = (
     rf"|(?P<d>{DURATION})\s+(?:from|after|into)\s+(?:the\s+)?{_START}"
     rf"|the\s+first\s+(?P<d2>{DURATION})"
     rf"|t\s*=\s*(?P<t>{_DIGITS})\s*(?:h|hours?)?"
+    r"|h(?P<hp>\d+(?:\.\d+)?)"  # a scheduler's "h7", "ES h1.5"
     r")(?![\w])"
 )
 TIMEPOINT = rf"(?:\b{_plain(_TIMEPOINT_NAMED)})"
 """A point of plan time in hours from the start: ``hour 6``, ``2 hours into the shift``."""
 
 TIME_OR_DURATION = (
-    rf"(?:\b(?:(?:hour|hr)\s+{NUMBER}(?:\s+and\s+a\s+(?:half|quarter))?|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?"
+    rf"(?:\b(?:(?:hour|hr)\s+{NUMBER}(?:\s+and\s+a\s+(?:half|quarter))?|(?:the\s+)?{_ORDINAL}\s+hour|t\s*=\s*(?:{_DIGITS})\s*(?:h|hours?)?|h\d+(?:\.\d+)?"
     rf"|(?:the\s+first\s+)?{DURATION}(?:\s+(?:from|after|into)\s+(?:the\s+)?{_START})?)(?![\w]))"
 )
 """After "until" or "within" a bare duration also names a point of plan time: ``TIMEPOINT``
@@ -354,7 +355,7 @@ def parse_timepoint(text: str) -> float | None:
         if g["d"] or g["d2"]:
             d = parse_duration(g["d"] or g["d2"])
             return None if d is None else d.hours
-        return float(g["t"])
+        return float(g["t"] or g["hp"])
     d = parse_duration(s)
     return None if d is None else d.hours
 

@@ -67,6 +67,13 @@ install") or between the verb and the thing ("the installation on the second set
 windows"): the two are one task."""
 
 
+_TIME_SLOT = re.compile(
+    r"\b(?:noise|quiet|delivery|time|access|weather|booking|crane|hoist|lift|shutdown|outage"
+    r"|energi[sz]ation|working|inspection|possession)\s+(?P<w>windows?)\b"
+)
+"""A slot of time ("the noise window", "delivery window moved"): its *window* is no window."""
+
+
 def _predicate(chunk: list[Word]) -> bool:
     """A chunk ending in a past participle ("installation moved") may end in its verb."""
     last = chunk[-1].token.text
@@ -84,6 +91,7 @@ class TaskLinks(LinkIndex):
         taken: list[tuple[int, int]] = [
             *masked,
             *self._set_spans(text, start, end),
+            *(m.span("w") for m in _TIME_SLOT.finditer(text, start, end)),
         ]
         for tid, pattern in self._task_ids:
             for m in pattern.finditer(text, start, end):

@@ -1,0 +1,92 @@
+"""Classes of message the j corpus showed the rules missing, in phrasings of our own.
+
+A scheduler writes plan hours as "h7" ("ES h2" is an earliest start, "earliest h3" and
+"earliest start on X: h1.5" too, "must finish by h8" a deadline); "should not commence
+before hour 1" is an earliest start. A "noise window" or "delivery window" is a slot of
+time, not the window task. Logic notation: "Logic: A → B" and "A FS B" add a finish-to-start
+link; "remove logic A → B", "drop A → B", "remove the FS between A and B", "remove the
+dependency of A on B" lift it, and "A need not await B" lifts it too. A heading's reason
+after a colon ("Remove logic A → B: frames were staged yesterday") is no past report.
+None of these texts is in the corpora: they test the class, not the corpus message it came
+from.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from nl_catalogues import case_study
+
+from sitetwin.bench.narratives.messages import paper_keys
+from sitetwin.changes import (
+    AddDependency,
+    Change,
+    RemoveDependency,
+    SetDeadline,
+    SetEarliestStart,
+)
+from sitetwin.nl import interpret
+
+
+def _keys(changes: list[Change]) -> Counter[object]:
+    return Counter(paper_keys(changes, case_study()))
+
+
+def _check(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+PLAN_HOURS: list[tuple[str, list[Change]]] = [
+    ("• T12 wiring: ES h3", [SetEarliestStart(task="T12", hours=3)]),
+    (
+        "Painting T13 - earliest h4.5, paint delivery then",
+        [SetEarliestStart(task="T13", hours=4.5)],
+    ),
+    ("T9 window install must be done by h6", [SetDeadline(task="T9", hours=6)]),
+    (
+        "Kindly note the wall painting should not commence before hour 2.",
+        [SetEarliestStart(task="T13", hours=2)],
+    ),
+    (
+        "Inspection T14: earliest start h1, and must be finished by h4 (access window).",
+        [SetEarliestStart(task="T14", hours=1), SetDeadline(task="T14", hours=4)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), PLAN_HOURS)
+def test_plan_hours_written_h(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
+
+
+LOGIC: list[tuple[str, list[Change]]] = [
+    ("Logic: Install Wiring → Move Window.", [AddDependency(task="T12", successor="T3")]),
+    ("New tie: Drill Wall FS Move Window Frame", [AddDependency(task="T6", successor="T2")]),
+    (
+        "Remove logic T12 → T13: paint goes on a separate lining, fixed last week.",
+        [RemoveDependency(task="T12", successor="T13")],
+    ),
+    (
+        "Drop T3 → T9, glass is lifted in from outside.",
+        [RemoveDependency(task="T3", successor="T9")],
+    ),
+    (
+        "Please remove the FS between conduit install and wiring.",
+        [RemoveDependency(task="T7", successor="T12")],
+    ),
+    (
+        "Remove the dependency of the window install on moving the window.",
+        [RemoveDependency(task="T3", successor="T9")],
+    ),
+    (
+        "The window frame install need not await the frame move any longer.",
+        [RemoveDependency(task="T2", successor="T8")],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), LOGIC)
+def test_scheduler_logic_notation(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
