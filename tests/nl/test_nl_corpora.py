@@ -53,7 +53,7 @@ THRESHOLDS = {
     "g": 0.97,
     "h": 0.91,
     "j": 0.73,
-    "k": 0.76,
+    "k": 0.79,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -158,9 +158,7 @@ MISSES = frozenset(
         "k-0008",
         "k-0010",
         "k-0013",
-        "k-0019",
         "k-0025",
-        "k-0027",
         "k-0036",
         "k-0037",
         "k-0041",
@@ -178,9 +176,6 @@ MISSES = frozenset(
         "k-0103",
         "k-0109",
         "k-0115",
-        "k-0116",
-        "k-0120",
-        "k-0124",
         "k-0127",
         "k-0129",
         "k-0132",

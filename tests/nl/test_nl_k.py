@@ -6,6 +6,14 @@ Night-shift shorthand is written out before the cues are read: vowel-less words 
 ("dly 30") is minutes; "ok again" of a robot is the robot back, and "+1 crgo bot" opening a
 note is one more of it. A terse length may say *dur* ("insp dur 1h") and be followed by its
 reason in brackets. A decimal comma after *hour* ("from the hour 2,5") is a point.
+A dictation's misheard names are written back ("age vac duck", "are too one", "hour too");
+a robot type with a fleet number after it ("cargo one") is that robot, a robot said fine
+after its down was said is not down, and "level three" is a place, not a count. A thread
+pasted newest first is read oldest first, and the plan hour a chat line agrees on ("ok go
+with hour 8 then", "make it hour 2") moves the deadline or earliest start said before.
+Second-language words: "eventually" with "I will tell you later" leaves the length open,
+"before the plan" is earlier, "we have only one X" is the total left; a request reported as
+refused ("and i said no") is no change; "... and its going to be 3 hours" is a length.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -124,5 +132,35 @@ THREADS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), THREADS)
 def test_what_a_thread_settles_on(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
+    (
+        "The wiring eventually needs more time, maybe 2,5 hours, I will tell you later.",
+        [],
+    ),
+    (
+        "Painting we can start 15 minutes before the plan, the sprayer is ready.",
+        [ShiftStart(task="T13", hours=-0.25)],
+    ),
+    (
+        "From tomorrow we have only one cargo robot, the other goes to the depot.",
+        [RobotCount(robot_type="R1", delta=-1)],
+    ),
+    (
+        "she asked can we move the drilling an hour later and i said no, it stays",
+        [],
+    ),
+    (
+        "the wiring is starting half an hour late and its going to be three hours",
+        [ShiftStart(task="T12", hours=0.5), SetDuration(task="T12", hours=3)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
+def test_a_second_language_and_a_spoken_report(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

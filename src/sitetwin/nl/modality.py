@@ -56,7 +56,9 @@ _UNDECIDED = re.compile(
     r"|(?:not|nothing)\s+(?:is\s+|yet\s+|been\s+)*(?:decided|confirmed|final|agreed)"
     r"|hard\s+to\s+say|we(?:'ll|\s+will)\s+see|let's\s+(?:decide|discuss|talk)|up\s+for\s+discussion|for\s+discussion|thoughts\s*\?"
     r"|what\s+do\s+you\s+(?:think|reckon)|any\s+objections|decide\s+(?:tomorrow|later)"
-    r"|will\s+(?:confirm|decide)\s+(?:later|tomorrow|after|once|when|in\s+the))"
+    r"|will\s+(?:confirm|decide)\s+(?:later|tomorrow|after|once|when|in\s+the)"
+    r"|(?:i|we)(?:'ll|\s+will)\s+(?:tell|let)\s+you\s+(?:know\s+)?(?:tomorrow|later|when|after|once"
+    r"|in\s+the))"  # "maybe 1,5 hours, I will tell you tomorrow when I see the wall"
 )
 """A sentence that leaves what it says open: "..., not sure yet", "- to be discussed"."""
 _RETRACTS = re.compile(

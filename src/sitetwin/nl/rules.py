@@ -118,7 +118,8 @@ _OR_ELSE = re.compile(r"\b(?:or|otherwise|else)\s+(?:[\w']+\s+){0,4}$")
 called off."""
 _REJECTED = re.compile(
     r"\b(?:not\s+(?:agreed|approved|accepted|adopted)|rejected|declined|turned\s+down|vetoed"
-    r"|(?:agreed|decided)\s+(?:that\s+)?(?:it\s+is|it's|this\s+is)\s+(?:not\s+needed|unnecessary))\b"
+    r"|(?:agreed|decided)\s+(?:that\s+)?(?:it\s+is|it's|this\s+is)\s+(?:not\s+needed|unnecessary)"
+    r"|(?:i|we)\s+(?:said|told\s+(?:him|her|them))\s+no)\b"  # "he asked ... and i said no"
 )
 """A proposal the meeting turned down ("Proposal to add a clash ... - NOT agreed"): what its
 sentence says before this is not a change."""
@@ -394,6 +395,8 @@ _STILL_UP = re.compile(
 )
 """A robot said to work on, only worse ("a seal is gone, so it's still working but slower"):
 not down, and not back either."""
+_ITEMS = re.compile(r"(?m)^[ \t]*(?:[-•*]|\d+[.)])[ \t]+\S.*\n[ \t]*(?:[-•*]|\d+[.)])[ \t]+\S")
+"""Two list items in a row: a log whose lines each say their own thing."""
 _ALL_QUIET = re.compile(
     r"\W*no\s+(?:impact|change|changes|effect|downtime)(?:\s+(?:expected|to\s+(?:the\s+)?"
     r"(?:plan|schedule)))?\W*$"
@@ -595,6 +598,7 @@ class _Reader:
             quiet = {c.sentence for c in clauses}
         still = {c.sentence for c in clauses if _STILL_UP.search(c.text)}
         unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
+        unhurt = unhurt and not _ITEMS.search(self.text)  # a log's "no downtime" is its line's
         views = [self._view(c, c.sentence in asking) for c in clauses]
         views = self._unrejected(views)
         open_ = {c.sentence for c in clauses if undecided(c.text)}
