@@ -7,6 +7,11 @@ time, not the window task. Logic notation: "Logic: A → B" and "A FS B" add a f
 link; "remove logic A → B", "drop A → B", "remove the FS between A and B", "remove the
 dependency of A on B" lift it, and "A need not await B" lifts it too. A heading's reason
 after a colon ("Remove logic A → B: frames were staged yesterday") is no past report.
+An integrator's ops log: a robot e-stopped, locked out, bricked, unusable, parked after a
+fault, pulled for cleaning, off or going in for a part swap, returned to the vendor is down;
+one that landed or was commissioned is new; a "unit" is a robot after what it does ("the
+vacuum-head unit"); a fault reset on the spot ("rebooted, back 10:09") changes nothing, and
+a list's "no downtime" is only its own line's.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -23,6 +28,9 @@ from sitetwin.changes import (
     AddDependency,
     Change,
     RemoveDependency,
+    RobotCount,
+    RobotDown,
+    RobotUp,
     SetDeadline,
     SetEarliestStart,
 )
@@ -89,4 +97,38 @@ LOGIC: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LOGIC)
 def test_scheduler_logic_notation(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
+
+
+OPS: list[tuple[str, list[Change]]] = [
+    (
+        "R7-1 e-stopped at the stair core, locked out until the safety check",
+        [RobotDown(robot="R7-1")],
+    ),
+    (
+        "the suction unit is bricked after the update, unusable today",
+        [RobotCount(robot_type="R3", delta=-1)],
+    ),
+    ("R6-1: controller flagged a pump fault, so it's parked", [RobotDown(robot="R6-1")]),
+    ("pulled the sprayer for nozzle cleaning + recal", [RobotCount(robot_type="R6", delta=-1)]),
+    ("R1-1 going in for a wheel change this afternoon", [RobotDown(robot="R1-1")]),
+    (
+        "sending the inspection bot back to the vendor, lease is up",
+        [RobotCount(robot_type="R7", delta=-1)],
+    ),
+    (
+        "one extra sprayer landed this morning, mapped and ready",
+        [RobotCount(robot_type="R6", delta=1)],
+    ),
+    (
+        "Fleet 10:00\n- R3-1 back from the shop\n- R1-2 down, drive fault\n"
+        "- R7-1 recal done, no downtime",
+        [RobotUp(robot="R3-1"), RobotDown(robot="R1-2")],
+    ),
+    ("R1-2 lost its map at 09:02, rebooted, back 09:06 and running", []),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), OPS)
+def test_an_ops_log(text: str, expected: list[Change]) -> None:
     _check(text, expected)

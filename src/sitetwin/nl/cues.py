@@ -13,6 +13,7 @@ from functools import cache
 
 from sitetwin.nl.cue_base import VAGUE, Cue, Kind, Spec
 from sitetwin.nl.cues_logic import LOGIC_SPECS
+from sitetwin.nl.cues_ops import OPS_SPECS
 from sitetwin.nl.cues_order import ORDER_SPECS
 from sitetwin.nl.cues_robots import ROBOT_SPECS
 from sitetwin.nl.cues_time import TIME_SPECS
@@ -30,7 +31,7 @@ from sitetwin.nl.numbers import (
 
 __all__ = ["Cue", "Kind", "cue_words", "find_cues"]
 
-_SPECS: tuple[Spec, ...] = (*TIME_SPECS, *ORDER_SPECS, *LOGIC_SPECS, *ROBOT_SPECS)
+_SPECS: tuple[Spec, ...] = (*TIME_SPECS, *ORDER_SPECS, *LOGIC_SPECS, *ROBOT_SPECS, *OPS_SPECS)
 _PRIORITY = {id(spec): i for i, spec in enumerate(_SPECS)}
 _NOT_BACK = frozenset(
     re.findall(

@@ -48,7 +48,7 @@ NOT_TYPOS = _set(
     "fine line mine nine dine wine ware were where there here hire fire wire electrician "
     "electricians plumber plumbers carpenter carpenters operator operators duration "
     "durations during started starting arrival delayed bearing bearings mate mates "
-    "charging charger chargers charged charge"
+    "charging charger chargers charged charge root roots"
 )
 PREPOSITIONS = _set(
     "for of to with from by about on at in into than because due owing like during near"

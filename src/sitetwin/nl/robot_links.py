@@ -14,7 +14,7 @@ from sitetwin.nl.lexicon import (
 from sitetwin.nl.link_index import LinkIndex, Word
 from sitetwin.nl.mentions import RobotMention
 from sitetwin.nl.numbers import COUNT, Count, parse_count, parse_ordinal
-from sitetwin.nl.robot_nouns import LIGHT, PAIR_OF_GRIPPERS, implied
+from sitetwin.nl.robot_nouns import LIGHT, PAIR_OF_GRIPPERS, WEAK_HEADS, implied
 from sitetwin.nl.robot_numbers import numbered_robot
 from sitetwin.nl.text import Token, canon, tokenize
 
@@ -263,7 +263,8 @@ class RobotLinks(LinkIndex):
                     continue  # "the glass lifter (suction one)": the robot said before
                 noun = said
             head = "robot"
-            if noun is None:
+            weak = noun is None and tok.text in WEAK_HEADS
+            if noun is None and not weak:
                 found = next((c for c in w.canons if c in self._heads), None) if w else None
                 if found is None or (found in self._task_vocab and found not in ("robot", "bot")):
                     continue
@@ -308,6 +309,8 @@ class RobotLinks(LinkIndex):
             if not caps and i > 0 and words[i - 1][1] is None:  # "prayer bot": s-prayer
                 caps = self._clipped(words[i - 1][0].text)
             caps = (caps | self._caps_of_word(noun)) - denied
+            if weak and not caps:
+                continue
             types = [t for t in sorted(self._heads[head]) if not denied & self._caps(t)]
             s = words[lo][0].start
             e = max(tok.end, cap_end)

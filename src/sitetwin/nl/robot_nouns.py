@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["DENIED", "LIGHT", "NOUNS", "PAIR_OF_GRIPPERS", "implied"]
+__all__ = ["DENIED", "LIGHT", "NOUNS", "PAIR_OF_GRIPPERS", "WEAK_HEADS", "implied"]
 
 NOUNS: dict[str, str] = {
     **dict.fromkeys(
@@ -21,6 +21,10 @@ NOUNS: dict[str, str] = {
     **dict.fromkeys(("lifter", "lifters"), "heavy"),
 }
 """Robot nouns and the capability word each implies (a word of ``CAPABILITY_SYNONYMS``)."""
+
+WEAK_HEADS = frozenset({"unit", "units", "machine", "machines"})
+"""Nouns that are a robot only after what it does ("the vacuum-head unit", "the spray
+machine"); "the glazing units" are glass."""
 
 LIGHT = frozenset({"light", "little", "small", "lightweight", "mini", "tiny"})
 """Sizes that deny a heavy payload ("the little arm with the fine gripper")."""

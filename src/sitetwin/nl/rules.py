@@ -397,6 +397,12 @@ _STILL_UP = re.compile(
 not down, and not back either."""
 _ITEMS = re.compile(r"(?m)^[ \t]*(?:[-•*]|\d+[.)])[ \t]+\S.*\n[ \t]*(?:[-•*]|\d+[.)])[ \t]+\S")
 """Two list items in a row: a log whose lines each say their own thing."""
+_RESOLVED = re.compile(
+    r"\b(?:reset|rebooted|restarted|recovered|power[\s-]cycled)\b[^.;]{0,40}?"
+    r"\b(?:resumed|running|back)\b"
+)
+"""A fault cleared on the spot ("rebooted, back 10:09", "reset 08:13, resumed route"): the
+robot never left the plan."""
 _ALL_QUIET = re.compile(
     r"\W*no\s+(?:impact|change|changes|effect|downtime)(?:\s+(?:expected|to\s+(?:the\s+)?"
     r"(?:plan|schedule)))?\W*$"
@@ -598,6 +604,7 @@ class _Reader:
             quiet = {c.sentence for c in clauses}
         still = {c.sentence for c in clauses if _STILL_UP.search(c.text)}
         unhurt = bool(_STILL_UP.search(self.text) and _NO_IMPACT.search(self.text))
+        unhurt = unhurt or bool(_RESOLVED.search(self.text))  # "e-stop 08:12 ... reset 08:13"
         unhurt = unhurt and not _ITEMS.search(self.text)  # a log's "no downtime" is its line's
         views = [self._view(c, c.sentence in asking) for c in clauses]
         views = self._unrejected(views)
