@@ -53,7 +53,7 @@ THRESHOLDS = {
     "g": 0.97,
     "h": 0.91,
     "j": 0.81,
-    "k": 0.79,
+    "k": 0.82,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -144,7 +144,6 @@ MISSES = frozenset(
         "k-0008",
         "k-0010",
         "k-0013",
-        "k-0025",
         "k-0036",
         "k-0037",
         "k-0041",
@@ -157,13 +156,10 @@ MISSES = frozenset(
         "k-0076",
         "k-0078",
         "k-0088",
-        "k-0101",
         "k-0102",
         "k-0103",
-        "k-0109",
         "k-0115",
         "k-0127",
-        "k-0129",
         "k-0132",
         "k-0134",
         "k-0136",

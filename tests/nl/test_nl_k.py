@@ -14,6 +14,9 @@ with hour 8 then", "make it hour 2") moves the deadline or earliest start said b
 Second-language words: "eventually" with "I will tell you later" leaves the length open,
 "before the plan" is earlier, "we have only one X" is the total left; a request reported as
 refused ("and i said no") is no change; "... and its going to be 3 hours" is a length.
+A thread that asks "which set?" of work done per set and gets no answer leaves it open; a
+robot said down by a loose name ("one precise robot") for a type the site has none of is
+the site's type that fits; a note's "dl h6" after an item is that item's deadline.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -162,5 +165,29 @@ SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
 def test_a_second_language_and_a_spoken_report(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
+    (
+        "Ben: the glass install is running 20 min over\nPM: which set?\nBen: will ask the crew",
+        [],
+    ),
+    (
+        "[Teams, newest first]\nPM: which one, set 1 or set 2?\nAl: frame install 20 min longer",
+        [],
+    ),
+    ("Sir, one precise robot is out of order.", [RobotCount(robot_type="R2", delta=-1)]),
+    ("we got a precise manipulator from the depot", [RobotCount(robot_type="R5", delta=1)]),
+    (
+        "wrng not b4 h2. dl h6",
+        [SetEarliestStart(task="T12", hours=2), SetDeadline(task="T12", hours=6)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), OPEN_OR_FITTED)
+def test_a_set_left_open_or_a_robot_fitted_to_the_site(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -378,6 +378,7 @@ TIME_SPECS: tuple[Spec, ...] = (
         ),
     ),
     Spec(DL, pattern(r"\bdeadline\b[^;]{0,60}?\b(?:is|of|at|to|by|be)\s+(?P<v>§TD)")),
+    Spec(DL, pattern(r"\bdeadline\s*[:=]?\s*(?P<v>§TP)")),  # a note's "dl h7": "deadline hour 7"
     # a second-language "until" for "by": "must be finished until (the) hour 6"
     Spec(
         DL,
@@ -428,6 +429,15 @@ TIME_SPECS: tuple[Spec, ...] = (
             r"|forget\s+(?:about\s+)?the\s+(?:[a-z0-9.]+\s+){0,3}deadline"
             r"|deadline\b[^;.]{0,40}?\b(?:is|are)\s+no\s+longer\s+(?:needed|required|necessary"
             r"|relevant|applicable|in\s+force))\b"
+        ),
+    ),
+    # "the owner no longer requires the inspection deadline"
+    Spec(
+        Kind.DEADLINE_LIFT,
+        pattern(
+            r"\b(?:no\s+longer\s+(?:requires?|needs?|wants?|insists?\s+on)|(?:does|do)\s+not"
+            r"\s+(?:require|need)|(?:doesn't|don't)\s+(?:require|need))\s+(?:the\s+|a\s+|any\s+"
+            r"|its\s+)?(?:[\w-]+\s+){0,3}?deadline\b"
         ),
     ),
     Spec(Kind.CLOCK, pattern(r"\b(?:by|before|no\s+later\s+than|until|till|at|from)\s+(?P<v>§C)")),

@@ -52,12 +52,14 @@ from sitetwin.nl.numbers import (
     parse_timepoint,
 )
 from sitetwin.nl.quotes import quoted_spans
+from sitetwin.nl.robot_fleet import on_site_down
 from sitetwin.nl.settle import agreed_point
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
 from sitetwin.nl.threads import oldest_first
 from sitetwin.nl.unsure import says_unsure
+from sitetwin.nl.which_set import SET_SAID, unanswered_which_set
 
 __all__ = ["interpret_rules"]
 
@@ -579,6 +581,7 @@ class _Reader:
 
     def emit(self, change: Change, span: tuple[int, int], confidence: float) -> None:
         conf = round(max(0.0, min(1.0, confidence)), 3)
+        change = on_site_down(self.project, change, self.text[span[0] : span[1]])
         self.out.append(Draft(change, self._repaired.span(*span), conf))
         self._emitted.append(span)
 
@@ -618,6 +621,8 @@ class _Reader:
                 says_no_change(self.text[a:b]) for a, b in _pieces(self.text, c.start, c.end)[1:]
             )
         }
+        if (asked_at := unanswered_which_set(self.text)) is not None:  # "PM: which set?"
+            open_ |= {v.clause.sentence for v in views if self._set_unsaid(v, asked_at)}
         views = [replace(v, skipped=True) if v.clause.sentence in open_ else v for v in views]
         history: list[TaskMention] = []
         last: tuple[Cue, float] | None = None
@@ -671,6 +676,13 @@ class _Reader:
             history.extend(view.tasks)
             named.extend(_named(view))
         self.out = fine_after_all(self.text, self.out, self._repaired.span)
+
+    def _set_unsaid(self, view: _ClauseView, before: int) -> bool:
+        """The clause, before ``before``, names work done once per set and no set."""
+        c = view.clause
+        if c.end > before or SET_SAID.search(c.text):
+            return False
+        return any(len(self.linker.members(t)) > 1 for m in view.tasks for t in m.targets)
 
     def _retract(self, view: _ClauseView) -> None:
         """ "never mind", "ignore what I said about the drilling", "wrong site, disregard":

@@ -39,7 +39,10 @@ _WORDS = {
 _WORD = re.compile(r"(?<![\w-])[a-z][a-z0-9]*(?![\w-])")
 _HOUR = re.compile(r"(?<![\w.:+-])h(?=\d{1,2}(?:\.\d)?(?![\w:]))")
 """*h5* for hour 5 (a unit after its number, "5h", is left alone)."""
-_BARE_MINUTES = re.compile(r"\b(?:dly|dlyd|delayed|delay)\s+\+?(?P<n>[1-9]\d)(?![\w.:])")
+_BARE_MINUTES = re.compile(
+    r"\b(?:dly|dlyd|delayed|delay)\s+\+?(?P<n>[1-9]\d)(?![\w.:]|,\d)"
+    r"(?!\s*(?:m|min|mins|minutes?|h|hrs?|hours?|%|'|\.\d)(?![a-z]))"
+)
 _AGAIN = re.compile(r"\b(?:ok|okay|fine|good)\s+again\b")
 _SET_GLUED = re.compile(r"\b(?:set|sets|lot|batch)(?=\d\b)")
 """*set2* for set 2."""
