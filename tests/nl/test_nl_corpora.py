@@ -53,7 +53,7 @@ THRESHOLDS = {
     "g": 0.97,
     "h": 0.91,
     "j": 0.81,
-    "k": 0.82,
+    "k": 0.84,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -147,12 +147,10 @@ MISSES = frozenset(
         "k-0036",
         "k-0037",
         "k-0041",
-        "k-0052",
         "k-0053",
         "k-0059",
         "k-0062",
         "k-0072",
-        "k-0073",
         "k-0076",
         "k-0078",
         "k-0088",
@@ -164,7 +162,6 @@ MISSES = frozenset(
         "k-0134",
         "k-0136",
         "k-0140",
-        "k-0144",
         "k-0150",
     ]
 )

@@ -16,7 +16,10 @@ Second-language words: "eventually" with "I will tell you later" leaves the leng
 refused ("and i said no") is no change; "... and its going to be 3 hours" is a length.
 A thread that asks "which set?" of work done per set and gets no answer leaves it open; a
 robot said down by a loose name ("one precise robot") for a type the site has none of is
-the site's type that fits; a note's "dl h6" after an item is that item's deadline.
+the site's type that fits; a note's "dl h6" after an item is that item's deadline. An order
+is lifted by "no longer needs X" and "without waiting for X"; "not happy with that" turns
+the proposal before down; a chat line with its agreeing word first ("ok 1h", "right, 2.5")
+settles the amount asked about.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -32,6 +35,7 @@ from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     Change,
+    RemoveDependency,
     RobotCount,
     RobotDown,
     SetDeadline,
@@ -189,5 +193,31 @@ OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), OPEN_OR_FITTED)
 def test_a_set_left_open_or_a_robot_fitted_to_the_site(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
+    (
+        "we started the set 2 frame install without waiting for the set 2 frame move",
+        [RemoveDependency(task="T2.2", successor="T8.2")],
+    ),
+    (
+        "the wiring no longer needs the conduit install, it runs in surface trunking",
+        [RemoveDependency(task="T7", successor="T12")],
+    ),
+    (
+        "Sam: we can paint without waiting for the wiring\nPM: not happy with that, keep it",
+        [],
+    ),
+    (
+        "Ada: drilling 45 min?\nPM: the crew says 1h\nAda: ok 1h",
+        [SetDuration(task="T6", hours=1)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), ORDERS_AND_AMOUNTS)
+def test_an_order_lifted_or_an_amount_agreed(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -125,6 +125,16 @@ ORDER_SPECS: tuple[Spec, ...] = (
             r"|(?:in\s+parallel|alongside|at\s+the\s+same\s+time)\s+(?:with|as)?)\b"
         ),
     ),
+    # "the set 2 window install no longer needs the move", "... without waiting for the frames
+    # to be moved", "we don't need that robot moves them before"
+    Spec(
+        Kind.DEP_REMOVE,
+        pattern(
+            r"\bno\s+longer\s+needs?\b(?!\s+(?:to|more|extra|an?|\d))"
+            r"|\bwithout\s+waiting\s+(?:for|on)\b"
+            r"|\b(?:don't|do\s+not|doesn't|does\s+not)\s+need\b(?=[^.;]{1,50}?\b(?:before|first)\b)"
+        ),
+    ),
     # "happy for the duct to go in whether or not the duct has been moved"
     Spec(
         Kind.DEP_REMOVE,

@@ -68,6 +68,7 @@ _RETRACTS = re.compile(
     r"|my\s+(?:last|previous|earlier)(?:\s+(?:message|msg|note|text|email|update))?)\b"
     r"(?P<last>\s+last\s+(?:bit|part|one|point|line|item))?)"
     r"|\b(?:wrong\s+(?:site|job|project|chat|group|thread|person|channel)|please\s+disregard"
+    r"|not\s+happy\s+with\s+(?:that|this)"  # a reply turning the proposal down
     r"|disregard(?:\s+(?:that|this|the\s+above))?\s*$|sent\s+(?:that\s+|this\s+)?by\s+mistake)"
 )
 """A clause taking back what the message said before it."""

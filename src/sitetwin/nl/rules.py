@@ -53,7 +53,7 @@ from sitetwin.nl.numbers import (
 )
 from sitetwin.nl.quotes import quoted_spans
 from sitetwin.nl.robot_fleet import on_site_down
-from sitetwin.nl.settle import agreed_point
+from sitetwin.nl.settle import AGREED_FIRST, agreed_point
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
@@ -1185,6 +1185,7 @@ class _Reader:
         if self._settled_point(clause):
             return
         m = _AGREED.fullmatch(self.text, clause.start, clause.end)
+        m = m or AGREED_FIRST.fullmatch(self.text, clause.start, clause.end)  # "right, 2.5"
         if m is None:
             return
         n = parse_number(m.group("n"))
@@ -1193,7 +1194,8 @@ class _Reader:
         hours = n / 60 if (m.group("u") or "").startswith("m") else n
         drafts = [d for d in self.out if isinstance(d, Draft)]
         asked = self._asked
-        if asked is not None and not drafts:
+        amounts = drafts and isinstance(drafts[-1].change, SetDuration | ShiftStart)
+        if asked is not None and not amounts:  # "... 2.5h now, right?" / "right, 2.5"
             self._asked = None
             kinds = [q for q in asked.cues if q.kind in (Kind.SHIFT, Kind.DURATION)]
             cue = min(kinds, key=lambda q: q.kind is not Kind.SHIFT, default=None)

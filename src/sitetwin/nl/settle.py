@@ -12,7 +12,7 @@ import re
 
 from sitetwin.nl.numbers import NUMBER, parse_number
 
-__all__ = ["agreed_point"]
+__all__ = ["AGREED_FIRST", "agreed_point"]
 
 _SAYS = r"(?:[a-z][\w .&-]{0,24}(?:\([\w .&-]{1,24}\))?:\s*)?"
 _POINT = re.compile(
@@ -27,6 +27,13 @@ _BARE = re.compile(
     r"(?:hour\s+)?(?P<n>\d+(?:\.\d+)?)(?:[\s,!.]+(?:then|it\s+is|ok|fine|agreed))*[\s,!.]*"
 )
 """A bare agreed number ("ok 1.5") after a plan hour was bargained over."""
+
+
+AGREED_FIRST = re.compile(
+    r"\s*" + _SAYS + r"(?:(?:ok(?:ay)?|yes|yeah|yep|right|agreed|sure|correct)[\s,!.]+)+"
+    r"(?P<n>\d+(?:\.\d+)?)\s*(?P<u>h\b|hrs?\b|hours?\b|mins?\b|minutes?\b)?[\s,!.]*"
+)
+"""An amount agreed on with the agreeing word first: "right, 2.5", "ok 1.25h"."""
 
 
 def agreed_point(text: str, start: int, end: int) -> float | None:
