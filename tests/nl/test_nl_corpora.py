@@ -52,8 +52,8 @@ THRESHOLDS = {
     "f": 0.9,
     "g": 0.97,
     "h": 0.91,
-    "j": 0.81,
-    "k": 0.84,
+    "j": 0.84,
+    "k": 0.86,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -120,7 +120,6 @@ MISSES = frozenset(
         "j-0033",
         "j-0036",
         "j-0043",
-        "j-0044",
         "j-0045",
         "j-0051",
         "j-0066",
@@ -128,16 +127,13 @@ MISSES = frozenset(
         "j-0073",
         "j-0076",
         "j-0077",
-        "j-0083",
         "j-0084",
         "j-0098",
         "j-0103",
         "j-0104",
-        "j-0110",
         "j-0112",
         "j-0124",
         "j-0135",
-        "j-0136",
         "j-0147",
         # messages_k (the former bench/corpora/fresh2_k): tuned on in round 7
         "k-0004",
@@ -152,17 +148,14 @@ MISSES = frozenset(
         "k-0062",
         "k-0072",
         "k-0076",
-        "k-0078",
         "k-0088",
         "k-0102",
         "k-0103",
         "k-0115",
         "k-0127",
-        "k-0132",
         "k-0134",
         "k-0136",
         "k-0140",
-        "k-0150",
     ]
 )
 

@@ -19,7 +19,9 @@ robot said down by a loose name ("one precise robot") for a type the site has no
 the site's type that fits; a note's "dl h6" after an item is that item's deadline. An order
 is lifted by "no longer needs X" and "without waiting for X"; "not happy with that" turns
 the proposal before down; a chat line with its agreeing word first ("ok 1h", "right, 2.5")
-settles the amount asked about.
+settles the amount asked about. "set 1 and set 2" is both copies; a terse "is 2.5h now,
+right?" is a length asked about; a reply that puts another hour ("we'll put hour 6") to a
+quoted question ("can the painting be done by hour 4?") is that task's deadline.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -219,5 +221,28 @@ ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ORDERS_AND_AMOUNTS)
 def test_an_order_lifted_or_an_amount_agreed(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
+    (
+        "the frame install for set 1 and set 2 will be 50 minutes each",
+        [SetDuration(task="T8", hours=50 / 60), SetDuration(task="T8.2", hours=50 / 60)],
+    ),
+    (
+        "Lea: and the wiring is 2.5h now, right?\nPM: right, 2.5",
+        [SetDuration(task="T12", hours=2.5)],
+    ),
+    (
+        "[Email, newest first]\nPM: hour 4 is too early, we'll put hour 6.\n\n"
+        "> Client: can the painting be done by hour 4?",
+        [SetDeadline(task="T13", hours=6)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), BOTH_SETS_AND_ASKED)
+def test_both_sets_or_the_hour_a_reply_puts(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

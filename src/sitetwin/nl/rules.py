@@ -53,7 +53,7 @@ from sitetwin.nl.numbers import (
 )
 from sitetwin.nl.quotes import quoted_spans
 from sitetwin.nl.robot_fleet import on_site_down
-from sitetwin.nl.settle import AGREED_FIRST, agreed_point
+from sitetwin.nl.settle import AGREED_FIRST, SPEAKERS, agreed_point
 from sitetwin.nl.spelling import Repaired, repair
 from sitetwin.nl.terse import terse_cues
 from sitetwin.nl.text import canon, normalise, stem, tokenize
@@ -1217,13 +1217,11 @@ class _Reader:
     def _settled_point(self, clause: Clause) -> bool:
         """ "ok go with hour 6 then": the hour the thread settles on for the last deadline
         or earliest start said, or asked about (``settle``)."""
-        if len(_SPEAKER.findall(self.text)) < 2:
+        if len(SPEAKERS.findall(self.text)) < 2:
             return False
         drafts = [d for d in self.out if isinstance(d, Draft)]
         last = drafts[-1].change if drafts else None
         asked = self._asked
-        if not isinstance(last, SetDeadline | SetEarliestStart) and asked is None:
-            return False
         hours = agreed_point(self.text, clause.start, clause.end)
         if hours is None:
             return False
@@ -1232,14 +1230,32 @@ class _Reader:
             if last.hours != hours:
                 self.emit(last.model_copy(update={"hours": hours}), span, drafts[-1].confidence)
             return True
-        assert asked is not None
-        cue = next((q for q in asked.cues if q.kind in (Kind.DEADLINE, Kind.EARLIEST)), None)
+        asked = asked or self._point_asked(clause)  # "can the inspection be done by hour 8?"
+        if asked is None:
+            return False
+        cue = next(
+            (
+                q
+                for q in find_cues(self.text, asked.clause.start, asked.clause.end)
+                if q.kind in (Kind.DEADLINE, Kind.EARLIEST)
+            ),
+            None,
+        )
         tids = [t for mm in asked.tasks if not mm.ambiguous for t in mm.targets]
         if cue is None or len(tids) != 1:
             return False
         self._asked = None
         self._subject_change(replace(cue, value=hours), tids[0], span, BASE_CONFIDENCE)
         return True
+
+    def _point_asked(self, clause: Clause) -> _ClauseView | None:
+        """The question just before ``clause`` if it asks for a task's hour ("can the
+        inspection be done by hour 8?": its "by hour 8" is weak, so no cue was kept)."""
+        before = [c for c in self._clauses if c.end <= clause.start and c.question]
+        if not before or any(isinstance(d, Draft) for d in self.out):
+            return None
+        view = self._view(before[-1])
+        return view if view.tasks else None
 
     def _correct_amount(self, clause: Clause) -> None:
         """ "Correction: 2 hours": the last change said, with the amount now given ("no -

@@ -12,9 +12,11 @@ import re
 
 from sitetwin.nl.numbers import NUMBER, parse_number
 
-__all__ = ["AGREED_FIRST", "agreed_point"]
+__all__ = ["AGREED_FIRST", "SPEAKERS", "agreed_point"]
 
 _SAYS = r"(?:[a-z][\w .&-]{0,24}(?:\([\w .&-]{1,24}\))?:\s*)?"
+SPEAKERS = re.compile(r"(?m)^[ \t]*(?:>[ \t]*)?[a-z][\w .&-]{0,24}(?:\([\w .&-]{1,24}\))?:\s")
+"""A post's speaker, quoted ones too ("> client: ..."): a thread has two or more."""
 _POINT = re.compile(
     r"\b(?:go\s+with|make\s+it|(?:we'll|we\s+will|let's|i'll)\s+(?:put|say|go\s+with|make\s+it)"
     r"|put\s+it\s+at|by|at)\s+(?:hour|hr|h)\s*(?P<n>" + NUMBER + r")(?![\w.])"

@@ -50,7 +50,9 @@ _SETS = r"(?:sets?|series|lots?|batch(?:es)?)"
 _SET = re.compile(
     rf"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:(?P<w>\w+)[\s-]+)?{_SETS}\b"
     rf"|{_SETS}\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
-    rf"|(?P<all>both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?(?:sets|series|lots|batches)\b)"
+    rf"(?!\s+(?:and|&|\+)\s+(?:{_SETS}\s+)?(?:2|two)\b)"
+    rf"|(?P<all>(?:both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?(?:sets|series|lots|batches)"
+    rf"|{_SETS}\s+(?:1|one)\s+(?:and|&|\+)\s+(?:{_SETS}\s+)?(?:2|two))\b)"
 )
 """A set of copies ("the second window set", "set 2", "both sets", "the second series"):
 not a task word."""

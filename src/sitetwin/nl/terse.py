@@ -23,8 +23,8 @@ _GAP = re.compile(
     r"|should\s+be|dur\.?|duration)\s+)?$"
 )
 _END = re.compile(
-    r"(?P<x>\s+(?:extra|more|longer|over|less|shorter|total|in\s+total))?"
-    r"\s*(?:$|[,;.!()]|\band\b|\bthen\b|\beach\b)"
+    r"(?P<x>\s+(?:extra|more|longer|over|less|shorter|total|in\s+total))?(?:\s+now\b)?"
+    r"\s*(?:$|[,;.!()?]|\band\b|\bthen\b|\beach\b)"
 )
 
 
