@@ -11,7 +11,9 @@ An integrator's ops log: a robot e-stopped, locked out, bricked, unusable, parke
 fault, pulled for cleaning, off or going in for a part swap, returned to the vendor is down;
 one that landed or was commissioned is new; a "unit" is a robot after what it does ("the
 vacuum-head unit"); a fault reset on the spot ("rebooted, back 10:09") changes nothing, and
-a list's "no downtime" is only its own line's.
+a list's "no downtime" is only its own line's. A minus sign ("start minus-sign 1h") is a minus; a
+"conduit run" is conduit put in; a deadline "no longer required" is lifted even where the
+plan never had it (an earlier change set it).
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -32,7 +34,9 @@ from sitetwin.changes import (
     RobotDown,
     RobotUp,
     SetDeadline,
+    SetDuration,
     SetEarliestStart,
+    ShiftStart,
 )
 from sitetwin.nl import interpret
 
@@ -131,4 +135,20 @@ OPS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), OPS)
 def test_an_ops_log(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
+
+
+WORDING: list[tuple[str, list[Change]]] = [
+    (
+        "• T9 window install: start \u22120.5h (glass on site early)",
+        [ShiftStart(task="T9", hours=-0.5)],
+    ),
+    ("The conduit runs on level 2 will take 1.5 hours.", [SetDuration(task="T7", hours=1.5)]),
+    ("Conduit run start slips 20 min.", [ShiftStart(task="T7", hours=1 / 3)]),
+    ("The client no longer requires the painting deadline.", [SetDeadline(task="T13", hours=None)]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), WORDING)
+def test_site_wording(text: str, expected: list[Change]) -> None:
     _check(text, expected)

@@ -135,8 +135,10 @@ def settle(
         if isinstance(item, Clarification):
             questions.append(item)
             continue
-        if is_no_op(project, item.change) and not isinstance(item.change, RobotUp):
-            continue  # "R1-2 is back" though it was not down: the site counts it as one more
+        lifted = isinstance(item.change, SetDeadline) and item.change.hours is None
+        if is_no_op(project, item.change) and not isinstance(item.change, RobotUp) and not lifted:
+            continue  # "R1-2 is back" though it was not down: the site counts it as one more;
+            # a deadline lifted that the plan lacks was set by a change the plan has not seen
         quote = _quote(text, item.span)
         if item.confidence < MIN_CONFIDENCE:
             questions.append(

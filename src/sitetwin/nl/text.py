@@ -13,7 +13,9 @@ from functools import lru_cache
 __all__ = ["Token", "canon", "normalise", "stem", "synonym_words", "tokenize"]
 
 _SAME_LENGTH = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
-_DASHES = str.maketrans({"\u2013": "-", "\u2014": "-", "\u2010": "-", "\u2011": "-"})
+_DASHES = str.maketrans(
+    {"\u2013": "-", "\u2014": "-", "\u2010": "-", "\u2011": "-", "\u2212": "-"}  # minus sign
+)
 
 _WORD_RE = re.compile(r"[^\W\d_]+|\d+(?:\.\d+)?")
 
@@ -26,6 +28,9 @@ _PHRASES = {
     "b/c": "bc ",
     "heavy lifter": "heavy robot ",  # not "lifter": its stem is that of "lifted"
     "heavy lifters": "heavy robots ",
+    "conduit runs": "conduit fits",  # a run of conduit is conduit put in, not carried
+    "conduit run": "conduit fit",
+    "cable runs": "cable fits",
 }
 """Two-word names of one thing, rewritten to the one word at the same length."""
 _PHRASE_RE = re.compile(r"\b(?:" + "|".join(re.escape(p) for p in _PHRASES) + r")(?![\w])")
