@@ -53,7 +53,7 @@ THRESHOLDS = {
     "g": 0.97,
     "h": 0.91,
     "j": 0.84,
-    "k": 0.86,
+    "k": 0.87,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -139,7 +139,6 @@ MISSES = frozenset(
         "k-0004",
         "k-0008",
         "k-0010",
-        "k-0013",
         "k-0036",
         "k-0037",
         "k-0041",
@@ -151,7 +150,6 @@ MISSES = frozenset(
         "k-0088",
         "k-0102",
         "k-0103",
-        "k-0115",
         "k-0127",
         "k-0134",
         "k-0136",

@@ -21,7 +21,9 @@ is lifted by "no longer needs X" and "without waiting for X"; "not happy with th
 the proposal before down; a chat line with its agreeing word first ("ok 1h", "right, 2.5")
 settles the amount asked about. "set 1 and set 2" is both copies; a terse "is 2.5h now,
 right?" is a length asked about; a reply that puts another hour ("we'll put hour 6") to a
-quoted question ("can the painting be done by hour 4?") is that task's deadline.
+quoted question ("can the painting be done by hour 4?") is that task's deadline. "both
+window sets are installed" names the install of both copies, and a bare step in an order
+("no longer needs *the move*") is the one step of that kind the named work waits on.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -36,6 +38,7 @@ from nl_catalogues import case_study
 from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
+    AddDependency,
     Change,
     RemoveDependency,
     RobotCount,
@@ -244,5 +247,27 @@ BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), BOTH_SETS_AND_ASKED)
 def test_both_sets_or_the_hour_a_reply_puts(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
+    (
+        "painting only after both window sets are installed",
+        [AddDependency(task="T9", successor="T13"), AddDependency(task="T9.2", successor="T13")],
+    ),
+    (
+        "the set 1 frame install no longer needs the move, the frames are upstairs",
+        [RemoveDependency(task="T2", successor="T8")],
+    ),
+    (
+        "the duct framing can start without waiting for the delivery",
+        [RemoveDependency(task="T4", successor="T10")],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), STEPS_AND_SETS)
+def test_a_bare_step_or_both_sets_in_an_order(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

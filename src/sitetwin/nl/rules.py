@@ -30,6 +30,7 @@ from sitetwin.changes import (
 )
 from sitetwin.changes.apply import describe
 from sitetwin.domain.models import Project
+from sitetwin.nl.bare_step import step_of_named
 from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
 from sitetwin.nl.cues import Cue, Kind, find_cues
@@ -200,13 +201,23 @@ _RECAP = re.compile(
     r"|confirm(?:ed|s|ing)|final|locking\s+in|lock\s+in|to\s+sum\s+up|summary|once\s+more)\b"
 )
 """A sentence that says again what the message said: its changes are not new ones."""
+_OBJECT_PRONOUN = re.compile(r"\s+(?:it|them|these|those|this|that)\b")
+_NO_CONSTRAINT = re.compile(
+    r"\W*no\s+(?:new\s+)?(?:constraints?|logic|clash\s+constraints?)\s+(?:is\s+|are\s+)?"
+    r"(?:needed|required|necessary|added)\W*$"
+)
+"""A sentence that says the clash or issue before it needs no constraint: a report."""
+_CLASH_REPORT = re.compile(
+    r"\b(?:soft|hard|clearance)\s+clash\b|\bclash\s+(?:between|report|run)\b"
+)
+"""A BIM clash report ("soft clash between A and B"): its resolution says the conflict again."""
 _SO = re.compile(
     r"^\W*(?:so|which\s+means|that\s+means|meaning|i\.e\.|thus|hence|therefore"
-    r"|as\s+a\s+result)\b"
+    r"|as\s+a\s+result|accordingly|consequently)\b"
 )
 _ELLIPSIS = re.compile(
     r"^(?:so\s+(?:is|are|does|do|has|have|will)\s|same\s+(?:for|with|goes\s+for)\b)"
-    r"|\b(?:too|as\s+well|also)$"
+    r"|\b(?:too|as\s+well|also|likewise|similarly|the\s+same)$"
 )
 
 
@@ -611,9 +622,12 @@ class _Reader:
         unhurt = unhurt and not _ITEMS.search(self.text)  # a log's "no downtime" is its line's
         views = [self._view(c, c.sentence in asking) for c in clauses]
         views = self._unrejected(views)
+        views = [self._thing_before(views, i) for i in range(len(views))]
         open_ = {c.sentence for c in clauses if undecided(c.text)}
         naming = {v.clause.sentence for v in views if v.tasks or v.robots or v.cues}
         open_ |= {n - 1 for n in open_ - naming}  # "... another hour. Not sure he's right."
+        unneeded = {c.sentence for c in clauses if _NO_CONSTRAINT.match(c.text)}
+        open_ |= unneeded | {n - 1 for n in unneeded}  # "... clears it. No constraint needed."
         open_ |= {  # "..., 20 minutes instead of 30, no changes needed": a report
             c.sentence
             for c in clauses
@@ -1409,6 +1423,8 @@ class _Reader:
             cues = real  # "painting might slip, the wiring definitely takes 3 hours"
         off = _CALLED_OFF.search(body)
         skipped = skipped or bool(off and not _OR_ELSE.search(body, 0, off.start()))
+        if any(c.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE) for c in cues):  # "needs the move"
+            tasks = step_of_named(self.project, tasks, self._verb_canons, self.linker.members)
         return _ClauseView(clause, tasks, robots, cues, skipped)
 
     def _unreal_at(self, clause: Clause, cue: Cue, tasks: list[TaskMention]) -> bool:
@@ -1787,6 +1803,43 @@ class _Reader:
                 else:
                     self.emit(RemoveDependency(task=p, successor=s), span, conf)
 
+    def _thing_before(self, views: list[_ClauseView], i: int) -> _ClauseView:
+        """ "The glazing units for set 2 are heavier; installation will take an hour": a
+        clause naming only a verb of work does it to the thing the clause before, in its
+        sentence, named without one (the first task that has both, in that thing's set)."""
+        view = views[i]
+        verbs = self._verb_canons
+        if (
+            not i
+            or not view.tasks
+            or any(not m.ambiguous or not m.words <= verbs for m in view.tasks)
+        ):
+            return view
+        prev = views[i - 1]
+        if prev.clause.sentence != view.clause.sentence:
+            return view
+        things = [m for m in prev.tasks if m.words and not m.words & verbs]
+        if not things:
+            return view
+        thing = things[-1]
+        tasks = []
+        for m in view.tasks:
+            fits = [t for t in thing.candidates if t in m.candidates]
+            if not fits or _OBJECT_PRONOUN.match(self.text, m.end):  # "moving *them*": a pronoun
+                return view
+            copy = self.linker.set_copy(self.text, prev.clause.start, fits[0], thing.end)
+            conf = thing.confidence or BASE_CONFIDENCE
+            tasks.append(replace(m, targets=(copy or fits[0],), confidence=conf))
+        return replace(view, tasks=tasks)
+
+    def _conflict_said(self, a: str, b: str) -> bool:
+        return any(
+            isinstance(d, Draft)
+            and isinstance(d.change, AddConflict)
+            and {a, b} == set(d.change.tasks)
+            for d in self.out
+        )
+
     def _unsay(self, kind: type[Change], clause: Clause) -> None:
         """The words' reading of a link goes where the clause's notation states it exactly
         ("they needn't wait for the conduit (own tray): drop T7 → T12")."""
@@ -1865,6 +1918,8 @@ class _Reader:
         conf *= min(m.confidence for m in mentions)
         for a, b in combinations(ids, 2):
             if cue.kind is Kind.CONFLICT_ADD:
+                if _CLASH_REPORT.search(self.text) and self._conflict_said(a, b):
+                    continue  # "soft clash between A and B ... Agreed: A and B not together"
                 self.emit(AddConflict(tasks=(a, b)), span, conf)
             elif cue.kind is Kind.CONFLICT_REMOVE:
                 self.emit(RemoveConflict(tasks=(a, b)), span, conf)

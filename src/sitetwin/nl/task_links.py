@@ -51,13 +51,14 @@ _SET = re.compile(
     rf"\b(?:(?P<o>first|second|third|last|1st|2nd|3rd|\d+th)[\s-]+(?:(?P<w>\w+)[\s-]+)?{_SETS}\b"
     rf"|{_SETS}\s+(?:no\.?\s*|number\s+|#)?(?P<n>\d+|one|two|three)\b"
     rf"(?!\s+(?:and|&|\+)\s+(?:{_SETS}\s+)?(?:2|two)\b)"
-    rf"|(?P<all>(?:both|all|each)\s+(?:of\s+the\s+)?(?:\w+\s+)?(?:sets|series|lots|batches)"
+    rf"|(?P<all>(?:both|all|each)\s+(?:of\s+the\s+)?(?:(?P<w2>\w+)\s+)?(?:sets|series|lots|batches)"
     rf"|{_SETS}\s+(?:1|one)\s+(?:and|&|\+)\s+(?:{_SETS}\s+)?(?:2|two))\b)"
 )
 """A set of copies ("the second window set", "set 2", "both sets", "the second series"):
 not a task word."""
 
 _NEXT_WORD = re.compile(r"[\s:,-]+([a-z]+)")
+_AUX = frozenset({"are", "is", "were", "was", "get", "got", "been", "being", "be"})
 
 _SET_GAP = re.compile(
     rf"\s+{_SETS}(?:\s+(?:no\.?\s*|number\s+|#)?(?:\d+|one|two|three))?\s*[:,-]?\s+"
@@ -120,10 +121,13 @@ class TaskLinks(LinkIndex):
         out: list[tuple[int, int]] = []
         for m in _SET.finditer(text, start, end):
             nxt = _NEXT_WORD.match(text, m.end(), end)
-            if m.group("w") is None or nxt is None or canon(nxt.group(1)) not in self.verb_canons:
+            if nxt is not None and nxt.group(1) in _AUX:  # "both window sets *are* installed"
+                nxt = _NEXT_WORD.match(text, nxt.end(), end)
+            w = "w" if m.group("w") is not None else "w2"
+            if m.group(w) is None or nxt is None or canon(nxt.group(1)) not in self.verb_canons:
                 out.append(m.span())
             else:
-                out += [(m.start(), m.start("w")), (m.end("w"), m.end())]
+                out += [(m.start(), m.start(w)), (m.end(w), m.end())]
         return out
 
     def _chunks(
