@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import copy
+import dataclasses
 import random
 from datetime import UTC, datetime
 from importlib import resources
@@ -20,7 +21,9 @@ from sitetwin.fleet.vda5050.emulator.factsheet import factsheet_body
 from sitetwin.fleet.vda5050.emulator.vehicle import EmulatedVehicle, VehicleConfig
 from sitetwin.fleet.vda5050.fleetfile import FleetFile
 from sitetwin.fleet.vda5050.messages import (
+    ActionView,
     Headers,
+    StateView,
     connection_body,
     instant_action,
     instant_actions_body,
@@ -96,6 +99,44 @@ def test_instant_actions_connection_state_and_factsheet_are_valid(version: str) 
     check_message(Topic.STATE, message)
     view = parse_state(message)
     assert view.battery == 1.0 and view.last_node_id == "dock:R2-1" and not view.busy_with_order()
+
+
+def test_state_views_are_whole_frozen_dataclasses() -> None:
+    """``parse_state`` fills its views without their ``__init__``: every field is there, no
+    other, they equal views made the ordinary way and stay read-only."""
+    body: dict[str, Any] = {
+        "orderId": "o1",
+        "orderUpdateId": 2,
+        "lastNodeId": "n1",
+        "lastNodeSequenceId": 0,
+        "nodeStates": [{"nodeId": "n2", "sequenceId": 2, "released": True}],
+        "edgeStates": [{"edgeId": "e1", "sequenceId": 1, "released": True}],
+        "driving": True,
+        "actionStates": [
+            {"actionId": "a1", "actionType": "pick", "actionStatus": "RUNNING"},
+            {
+                "actionId": "a2",
+                "actionType": "drop",
+                "actionStatus": "FINISHED",
+                "resultDescription": "done",
+            },
+        ],
+        "batteryState": {"batteryCharge": 80.0, "charging": False},
+        "operatingMode": "AUTOMATIC",
+        "errors": [],
+        "safetyState": {"eStop": "NONE", "fieldViolation": False},
+    }
+    message = _wrap(Topic.STATE, "2.0.0", body)
+    check_message(Topic.STATE, message)
+    view = parse_state(message)
+    views: list[StateView | ActionView] = [view, *view.actions.values()]
+    for v in views:
+        assert set(vars(v)) == {f.name for f in dataclasses.fields(v)}
+        assert type(v)(**vars(v)) == v
+    assert view.actions["a2"].result == "done" and view.actions["a1"].result == ""
+    assert view.working and view.battery == 0.8 and view.x is None
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        view.driving = False  # type: ignore[misc]
 
 
 def test_invalid_messages_are_named() -> None:

@@ -177,6 +177,8 @@ class VdaAdapter:
         self.stats = AdapterStats()
         self._vehicles: dict[str, _Vehicle] = {}
         self._by_id: dict[VehicleId, _Vehicle] = {}
+        self._where: dict[str, tuple[_Vehicle, Topic]] = {}
+        """Topic names of known vehicles, parsed once (a few per vehicle: 2 µs a message)."""
         for v in self.fleet.vehicles(project):
             self._vehicle(v.robot)
         self._teams: dict[str, Team] = {}
@@ -533,16 +535,21 @@ class VdaAdapter:
             self._reject(topic, f"internal error: {e}")
 
     def _handle(self, topic: str, payload: bytes) -> None:
-        fleet = self.fleet
-        where = parse_topic(topic, fleet.interface_name, fleet.protocol_version)
-        if where is None:
-            self._reject(topic, "not a VDA 5050 topic of this interface")
-            return
-        vid, sub = where
-        v = self._by_id.get(vid)
-        if v is None:
-            self._reject(topic, f"unknown vehicle {vid}")
-            return
+        known = self._where.get(topic)
+        if known is None:
+            fleet = self.fleet
+            where = parse_topic(topic, fleet.interface_name, fleet.protocol_version)
+            if where is None:
+                self._reject(topic, "not a VDA 5050 topic of this interface")
+                return
+            vid, sub = where
+            found = self._by_id.get(vid)
+            if found is None:
+                self._reject(topic, f"unknown vehicle {vid}")
+                return
+            known = self._where[topic] = (found, sub)
+        v, sub = known
+        vid = v.id
         if not payload and sub is Topic.CONNECTION:
             return  # a retained message being cleared
         if len(payload) > MAX_PAYLOAD:

@@ -10,7 +10,7 @@ import json
 import uuid
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 from sitetwin.fleet.vda5050.clock import parse_stamp, utc_stamp
 from sitetwin.fleet.vda5050.topics import Topic, VehicleId
@@ -156,6 +156,18 @@ class StateView:
         return self.driving or any(a.status in BUSY for a in self.actions.values())
 
 
+_V = TypeVar("_V")
+
+
+def _view(cls: type[_V], fields: dict[str, Any]) -> _V:
+    """A frozen view with every field given, its fields put straight into its ``__dict__``:
+    the generated ``__init__`` of a frozen dataclass sets each field through
+    ``object.__setattr__`` (3.3 against 0.9 µs for a ``StateView``, on every state)."""
+    view = object.__new__(cls)
+    view.__dict__.update(fields)
+    return view
+
+
 def parse_state(message: dict[str, Any]) -> StateView:
     """A ``StateView`` of a state message that passed schema validation."""
     battery = message.get("batteryState") or {}
@@ -173,33 +185,39 @@ def parse_state(message: dict[str, Any]) -> StateView:
         )
         for e in message.get("errors", [])
     )
-    return StateView(
-        header_id=int(message["headerId"]),
-        at_unix=parse_stamp(message["timestamp"]),
-        order_id=str(message["orderId"]),
-        order_update_id=int(message["orderUpdateId"]),
-        last_node_id=str(message["lastNodeId"]),
-        last_node_seq=int(message["lastNodeSequenceId"]),
-        driving=bool(message["driving"]),
-        paused=bool(message.get("paused", False)),
-        battery=min(1.0, max(0.0, float(charge) / 100.0)) if charge is not None else None,
-        charging=bool(battery.get("charging", False)),
-        x=float(position["x"]) if position else None,
-        y=float(position["y"]) if position else None,
-        map_id=str(position["mapId"]) if position else None,
-        nodes=tuple(
-            (str(n["nodeId"]), int(n["sequenceId"]), bool(n["released"]))
-            for n in message.get("nodeStates", [])
-        ),
-        actions={
-            str(a["actionId"]): ActionView(
-                id=str(a["actionId"]),
-                type=str(a.get("actionType", "")),
-                status=str(a["actionStatus"]),
-                result=str(a.get("resultDescription", "")),
-            )
-            for a in message.get("actionStates", [])
+    return _view(
+        StateView,
+        {
+            "header_id": int(message["headerId"]),
+            "at_unix": parse_stamp(message["timestamp"]),
+            "order_id": str(message["orderId"]),
+            "order_update_id": int(message["orderUpdateId"]),
+            "last_node_id": str(message["lastNodeId"]),
+            "last_node_seq": int(message["lastNodeSequenceId"]),
+            "driving": bool(message["driving"]),
+            "paused": bool(message.get("paused", False)),
+            "battery": min(1.0, max(0.0, float(charge) / 100.0)) if charge is not None else None,
+            "charging": bool(battery.get("charging", False)),
+            "x": float(position["x"]) if position else None,
+            "y": float(position["y"]) if position else None,
+            "map_id": str(position["mapId"]) if position else None,
+            "nodes": tuple(
+                (str(n["nodeId"]), int(n["sequenceId"]), bool(n["released"]))
+                for n in message.get("nodeStates", [])
+            ),
+            "actions": {
+                str(a["actionId"]): _view(
+                    ActionView,
+                    {
+                        "id": str(a["actionId"]),
+                        "type": str(a.get("actionType", "")),
+                        "status": str(a["actionStatus"]),
+                        "result": str(a.get("resultDescription", "")),
+                    },
+                )
+                for a in message.get("actionStates", [])
+            },
+            "errors": errors,
+            "loads": len(message.get("loads") or []),
         },
-        errors=errors,
-        loads=len(message.get("loads") or []),
     )

@@ -41,10 +41,25 @@ class MessageError(SiteTwinError):
     """A VDA 5050 message that does not match its schema (or is not JSON at all)."""
 
 
+_FOLDERS: dict[str, str | None] = {}
+"""``schema_version`` of the version strings seen (every message asks; bounded)."""
+
+
 def schema_version(version: object) -> str | None:
     """The schema folder for a message's ``version`` (None if we have no schema for it)."""
     if not isinstance(version, str):
         return None
+    try:
+        return _FOLDERS[version]
+    except KeyError:
+        pass
+    folder = _schema_folder(version)
+    if len(_FOLDERS) < 256:
+        _FOLDERS[version] = folder
+    return folder
+
+
+def _schema_folder(version: str) -> str | None:
     parts = version.split(".")
     if len(parts) < 2 or not all(p.isdigit() for p in parts[:3]):
         return None
