@@ -140,6 +140,13 @@ def test_relaxed_times_without_robots_that_stay_are_not_staffed() -> None:
     assert robots == {"A": ["X-1"], "B": ["X-1", "Z-1"], "E": ["Y-1"]}
 
 
+@pytest.fixture
+def relax_small(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The relaxation first on these few-robot instances too."""
+    monkeypatch.setattr(solve_module, "RELAXATION_MIN_ROBOTS", 1)
+
+
+@pytest.mark.usefixtures("relax_small")
 def test_an_unstaffable_relaxation_falls_back_to_the_robot_level_model() -> None:
     project = _robots_would_switch()
     result = solve(project, MAKESPAN)
@@ -148,6 +155,7 @@ def test_an_unstaffable_relaxation_falls_back_to_the_robot_level_model() -> None
     assert_valid(project, result.plan)
 
 
+@pytest.mark.usefixtures("relax_small")
 @pytest.mark.parametrize("seed", range(8))
 def test_the_relaxation_first_keeps_the_optimum(seed: int, monkeypatch: pytest.MonkeyPatch) -> None:
     project = random_mspsp(seed, n=10, workers=5, skills=4, needs=3)

@@ -39,6 +39,10 @@ FIRST_PHASE_SHARE = 0.4
 """Of the time limit, what the makespan phase may use on instances above 40 tasks."""
 RELAXATION_SHARE = 0.3
 """Of the time limit, what an MSPSP-like makespan may spend on its skill-set relaxation."""
+RELAXATION_MIN_ROBOTS = 15
+"""With fewer robots the robot-level search proves sooner on its own. MSPSP 1a/2c at 10 s,
+relaxation first for all: of the 32 proofs lost against the run without it 31 had at most
+10 resources, of the 20 gained 17 had 15 or more."""
 UNIT_ASSIGN_LIMIT_S = 2.0
 """At most this long to find robots for the relaxation's plan (usually milliseconds)."""
 EXACT_REPLAN_MAX_TASKS = 40
@@ -221,8 +225,14 @@ class _Solve:
         return self._makespan_only() and self.inst.assignment
 
     def _relaxation_first(self) -> bool:
-        """MSPSP-like makespan without started work: search the skill-set relaxation first."""
-        return self._robot_by_robot_makespan() and not self.inst.frozen and not self.inst.previous
+        """MSPSP-like makespan without started work and with many robots: search the
+        skill-set relaxation first."""
+        return (
+            self._robot_by_robot_makespan()
+            and not self.inst.frozen
+            and not self.inst.previous
+            and len(self.inst.up) >= RELAXATION_MIN_ROBOTS
+        )
 
     def _relaxed_units(self) -> Result | tuple[list[UnitPlacement] | None, int]:
         """The makespan on the skill-set relaxation (no robot literals), then robots for it.
