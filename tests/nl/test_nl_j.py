@@ -13,7 +13,12 @@ one that landed or was commissioned is new; a "unit" is a robot after what it do
 vacuum-head unit"); a fault reset on the spot ("rebooted, back 10:09") changes nothing, and
 a list's "no downtime" is only its own line's. A minus sign ("start minus-sign 1h") is a minus; a
 "conduit run" is conduit put in; a deadline "no longer required" is lifted even where the
-plan never had it (an earlier change set it).
+plan never had it (an earlier change set it). "1h 15m" is an hour and a quarter.
+A formal letter's "Accordingly, X should be postponed by 1 h" follows from the delay before
+and says it once; "X likewise" repeats the change before for X. A BIM clash report and its
+agreed resolution are one conflict; a clash that "clears" with "No constraint needed" is
+none. A clause naming only a verb of work ("installation will take an hour") does it to the
+thing the clause before named ("the glazing units for set 2 are heavier; ...").
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -27,6 +32,7 @@ from nl_catalogues import case_study
 
 from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
+    AddConflict,
     AddDependency,
     Change,
     RemoveDependency,
@@ -151,4 +157,37 @@ WORDING: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), WORDING)
 def test_site_wording(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
+
+
+LETTERS: list[tuple[str, list[Change]]] = [
+    (
+        "The frames for the first set arrive 30 min late. Accordingly, the frame move should be "
+        "postponed by 30 minutes.",
+        [ShiftStart(task="T2", hours=0.5)],
+    ),
+    (
+        "Please bring the wiring forward by 1 hour. The wall painting likewise.",
+        [ShiftStart(task="T12", hours=-1), ShiftStart(task="T13", hours=-1)],
+    ),
+    (
+        "Clash run 3: hard clash between the drilling and the conduit install. Resolution: drill "
+        "wall and conduit install are not to run at the same time.",
+        [AddConflict(tasks=("T6", "T7"))],
+    ),
+    (
+        "A clash between the painting and the inspection was raised, but the new route avoids "
+        "it. No constraint needed.",
+        [],
+    ),
+    ("Drill wall now takes 1h 15m.", [SetDuration(task="T6", hours=1.25)]),
+    (
+        "The duct sections for zone A are heavier; installation will take 2.5 hours.",
+        [SetDuration(task="T11", hours=2.5)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), LETTERS)
+def test_letters_and_reports(text: str, expected: list[Change]) -> None:
     _check(text, expected)
