@@ -53,7 +53,7 @@ THRESHOLDS = {
     "g": 0.97,
     "h": 0.91,
     "j": 0.88,
-    "k": 0.87,
+    "k": 0.89,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
 MISSES = frozenset(
@@ -137,11 +137,9 @@ MISSES = frozenset(
         "k-0037",
         "k-0041",
         "k-0053",
-        "k-0059",
         "k-0062",
         "k-0072",
         "k-0076",
-        "k-0088",
         "k-0102",
         "k-0103",
         "k-0127",

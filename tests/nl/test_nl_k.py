@@ -23,7 +23,10 @@ settles the amount asked about. "set 1 and set 2" is both copies; a terse "is 2.
 right?" is a length asked about; a reply that puts another hour ("we'll put hour 6") to a
 quoted question ("can the painting be done by hour 4?") is that task's deadline. "both
 window sets are installed" names the install of both copies, and a bare step in an order
-("no longer needs *the move*") is the one step of that kind the named work waits on.
+("no longer needs *the move*") is the one step of that kind the named work waits on. A
+topic said first ("The frames for set 2 the installation is 40 minutes") and the bare
+verb after it are one task; in a thread, a bare thing a later line corrects ("frames is
+1.25h") is the task of that thing said before.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -269,5 +272,27 @@ STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), STEPS_AND_SETS)
 def test_a_bare_step_or_both_sets_in_an_order(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
+    (
+        "The frames for set 2 the installation is 40 minutes, the frames are light.",
+        [SetDuration(task="T8.2", hours=40 / 60)],
+    ),
+    (
+        "Ina: duct install set 1 2.5h, drilling 45 min\nOla: drilling is 1h, not 45\nIna: ok",
+        [SetDuration(task="T11", hours=2.5), SetDuration(task="T6", hours=1)],
+    ),
+    (
+        "Ina: frames set 2 install 1.5h\nOla: frames is 1.25h, the jig is here\nIna: ok",
+        [SetDuration(task="T8.2", hours=1.25)],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), TOPIC_AND_THREAD)
+def test_a_topic_said_first_or_a_thing_said_before(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -30,9 +30,10 @@ from sitetwin.changes import (
 )
 from sitetwin.changes.apply import describe
 from sitetwin.domain.models import Project
-from sitetwin.nl.bare_step import step_of_named
+from sitetwin.nl.bare_step import named_before, step_of_named, verb_of_thing
 from sitetwin.nl.check import Draft, problem, settle
 from sitetwin.nl.clauses import Clause, split_clauses
+from sitetwin.nl.cue_base import TOGETHER
 from sitetwin.nl.cues import Cue, Kind, find_cues
 from sitetwin.nl.fallback import fallback_cues, per_item
 from sitetwin.nl.fine_again import fine_after_all
@@ -201,6 +202,8 @@ _RECAP = re.compile(
     r"|confirm(?:ed|s|ing)|final|locking\s+in|lock\s+in|to\s+sum\s+up|summary|once\s+more)\b"
 )
 """A sentence that says again what the message said: its changes are not new ones."""
+_TOGETHER_WORDS = re.compile(rf"{TOGETHER}|\b(?:overlap|clash|conflict)")
+"""A conflict said in so many words, which an order's reason never is."""
 _OBJECT_PRONOUN = re.compile(r"\s+(?:it|them|these|those|this|that)\b")
 _NO_CONSTRAINT = re.compile(
     r"\W*no\s+(?:new\s+)?(?:constraints?|logic|clash\s+constraints?)\s+(?:is\s+|are\s+)?"
@@ -651,6 +654,9 @@ class _Reader:
                 history.extend(view.tasks)
                 named.extend(_named(view))
                 continue
+            if view.cues and any(m.ambiguous for m in view.tasks) and self._thread():
+                tasks = named_before(view.tasks, history, self._verb_canons, self.linker.members)
+                view = views[i] = replace(view, tasks=tasks)  # "Owen: frames is 1.25h"
             if any(self._bare_move(m) for m in view.tasks):
                 view = views[i] = self._delivery_of(view, history)
             if self._vague is not None and not (view.tasks or view.robots):
@@ -1262,6 +1268,10 @@ class _Reader:
         self._subject_change(replace(cue, value=hours), tids[0], span, BASE_CONFIDENCE)
         return True
 
+    def _thread(self) -> bool:
+        """The text is a chat or mail thread: two or more posts with their speakers."""
+        return len(SPEAKERS.findall(self.text)) >= 2
+
     def _point_asked(self, clause: Clause) -> _ClauseView | None:
         """The question just before ``clause`` if it asks for a task's hour ("can the
         inspection be done by hour 8?": its "by hour 8" is weak, so no cue was kept)."""
@@ -1363,6 +1373,7 @@ class _Reader:
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
         cues = [c for c in cues if not self._per_item(c)]
+        cues = [c for c in cues if not self._why_of_order(c, cues)]
         cues = [  # "I'll call you back" is no robot back
             c
             for c in cues
@@ -1423,6 +1434,12 @@ class _Reader:
             cues = real  # "painting might slip, the wiring definitely takes 3 hours"
         off = _CALLED_OFF.search(body)
         skipped = skipped or bool(off and not _OR_ELSE.search(body, 0, off.start()))
+        if cues and len(tasks) >= 2:  # "the frames for set 1 the installation is 0,75 h"
+            tasks = verb_of_thing(
+                tasks,
+                self._verb_canons,
+                lambda tid, e: self.linker.set_copy(t, clause.start, tid, e),
+            )
         if any(c.kind in (Kind.DEP_ADD, Kind.DEP_REMOVE) for c in cues):  # "needs the move"
             tasks = step_of_named(self.project, tasks, self._verb_canons, self.linker.members)
         return _ClauseView(clause, tasks, robots, cues, skipped)
@@ -2045,7 +2062,9 @@ class _Reader:
             if count is None or count.n is None:
                 self.ask(f"How many {label} robots are left?", span, [rt], "amount")
                 return
-            self.emit(RobotCount(robot_type=rt, delta=count.n - self.project.count(rt)), span, conf)
+            delta = count.n - self.project.count(rt) - self._said_of(rt)
+            if delta or not self._said_of(rt):  # "#2 delivered ... we now have two": once
+                self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
             return
         if not n:
             self.ask(f"How many {label} robots?", span, [rt], "amount")
@@ -2058,6 +2077,34 @@ class _Reader:
         if delta < 0 and not partitive and self._down_instead(rt, n, span, conf):
             return
         self.emit(RobotCount(robot_type=rt, delta=delta), span, conf)
+
+    def _why_of_order(self, cue: Cue, cues: list[Cue]) -> bool:
+        """ "T3 to follow T2: frames and glass share the one hoist": after an order and its
+        colon, a shared resource is why the order is, not a conflict of its own."""
+        if cue.kind is not Kind.CONFLICT_ADD:
+            return False
+        for c in cues:
+            if c.kind is Kind.DEP_ADD and c.end <= cue.start:
+                colon = self.text.find(":", c.end, cue.start)
+                if colon >= 0 and not _TOGETHER_WORDS.search(self.text, colon, cue.end):
+                    return True
+        return False
+
+    def _said_of(self, rt: str) -> int:
+        """How many robots of type ``rt`` the message has added (or taken) so far: a total
+        said after them is where the fleet ends, with them in it."""
+        n = 0
+        for d in self.out:
+            if not isinstance(d, Draft):
+                continue
+            c = d.change
+            if isinstance(c, RobotCount) and c.robot_type == rt:
+                n += c.delta
+            elif (
+                isinstance(c, RobotDown | RobotUp) and self.project.robot_by_id[c.robot].type == rt
+            ):
+                n += -1 if isinstance(c, RobotDown) else 1
+        return n
 
     def _state_only(self, cue: Cue) -> bool:
         """ "Online", "operational", "working" without "back" or "again": a state, which a
