@@ -52,7 +52,7 @@ THRESHOLDS = {
     "f": 0.9,
     "g": 0.97,
     "h": 0.91,
-    "j": 0.88,
+    "j": 0.89,
     "k": 0.89,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
@@ -116,14 +116,12 @@ MISSES = frozenset(
         "j-0017",
         "j-0019",
         "j-0028",
-        "j-0036",
         "j-0045",
         "j-0066",
         "j-0072",
         "j-0073",
         "j-0076",
         "j-0077",
-        "j-0084",
         "j-0098",
         "j-0103",
         "j-0124",

@@ -18,7 +18,9 @@ A formal letter's "Accordingly, X should be postponed by 1 h" follows from the d
 and says it once; "X likewise" repeats the change before for X. A BIM clash report and its
 agreed resolution are one conflict; a clash that "clears" with "No constraint needed" is
 none. A clause naming only a verb of work ("installation will take an hour") does it to the
-thing the clause before named ("the glazing units for set 2 are heavier; ...").
+thing the clause before named ("the glazing units for set 2 are heavier; ..."). A fleet
+total said after robots came or went in the same message is where the fleet ends, with them
+in it; after an order and its colon, a shared hoist is the order's reason, not a conflict.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -190,4 +192,22 @@ LETTERS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LETTERS)
 def test_letters_and_reports(text: str, expected: list[Change]) -> None:
+    _check(text, expected)
+
+
+FLEET: list[tuple[str, list[Change]]] = [
+    (
+        "Second inspection bot delivered and mapped. We now have two inspection robots.",
+        [RobotCount(robot_type="R7", delta=1)],
+    ),
+    ("R6-1 is down, pump failure. We now have no sprayer.", [RobotDown(robot="R6-1")]),
+    (
+        "Also T14 to follow T6: ducts and glass share the one hoist and glass goes up first.",
+        [AddDependency(task="T6", successor="T14")],
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), FLEET)
+def test_totals_and_reasons(text: str, expected: list[Change]) -> None:
     _check(text, expected)
