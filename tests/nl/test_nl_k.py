@@ -26,7 +26,8 @@ window sets are installed" names the install of both copies, and a bare step in 
 ("no longer needs *the move*") is the one step of that kind the named work waits on. A
 topic said first ("The frames for set 2 the installation is 40 minutes") and the bare
 verb after it are one task; in a thread, a bare thing a later line corrects ("frames is
-1.25h") is the task of that thing said before.
+1.25h") is the task of that thing said before. A "done by hour N" listed with another
+bound of the same task ("not b4 h2, done by h6") is a deadline, not a report.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -294,5 +295,24 @@ TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), TOPIC_AND_THREAD)
 def test_a_topic_said_first_or_a_thing_said_before(text: str, expected: list[Change]) -> None:
+    result = interpret(text, case_study())
+    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+
+
+LISTED_BOUNDS: list[tuple[str, list[Change]]] = [
+    (
+        "wrng not b4 h2, done by h6 (owner)",
+        [SetEarliestStart(task="T12", hours=2), SetDeadline(task="T12", hours=6)],
+    ),
+    (
+        "drilling no earlier than hour 1, finished by hour 3",
+        [SetEarliestStart(task="T6", hours=1), SetDeadline(task="T6", hours=3)],
+    ),
+    ("the drilling was done by hour 3 yesterday", []),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), LISTED_BOUNDS)
+def test_a_done_by_listed_with_another_bound(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
     assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)

@@ -1366,9 +1366,14 @@ class _Reader:
             tasks = [self._of_pronoun(m, antecedent) for m in tasks]
         if any(not self._bare_verb(m) for m in tasks):  # "the start of X has *moved* 3 h later"
             tasks = [m for m in tasks if not self._bare_verb(m)]
+        found = find_cues(t, clause.start, clause.end)
+        if any(c.kind in (Kind.EARLIEST, Kind.DEADLINE) and not c.weak for c in found):
+            found = [  # "paint not b4 h5, done by h7": a "done by" listed with another bound
+                replace(c, weak=False) if c.kind is Kind.DEADLINE else c for c in found
+            ]
         cues = [
             c
-            for c in find_cues(t, clause.start, clause.end)
+            for c in found
             if (robots or c.kind not in _ROBOT_KINDS) and (not c.weak or self._directive(clause))
         ]
         cues = sorted([*cues, *terse_cues(t, clause.start, clause.end, tasks, cues)], key=_start)
