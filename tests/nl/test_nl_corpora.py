@@ -52,7 +52,7 @@ THRESHOLDS = {
     "f": 0.9,
     "g": 0.97,
     "h": 0.91,
-    "j": 0.89,
+    "j": 0.9,
     "k": 0.89,
 }
 """Fully right per author, just under what the rules reach: a regression fails here too."""
@@ -125,7 +125,6 @@ MISSES = frozenset(
         "j-0098",
         "j-0103",
         "j-0124",
-        "j-0135",
         "j-0147",
         # messages_k (the former bench/corpora/fresh2_k): tuned on in round 7
         "k-0004",

@@ -21,6 +21,7 @@ none. A clause naming only a verb of work ("installation will take an hour") doe
 thing the clause before named ("the glazing units for set 2 are heavier; ..."). A fleet
 total said after robots came or went in the same message is where the fleet ends, with them
 in it; after an order and its colon, a shared hoist is the order's reason, not a conflict.
+"That's superseded" / "that is now obsolete" takes back what was said before it.
 None of these texts is in the corpora: they test the class, not the corpus message it came
 from.
 """
@@ -211,3 +212,14 @@ FLEET: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), FLEET)
 def test_totals_and_reasons(text: str, expected: list[Change]) -> None:
     _check(text, expected)
+
+
+SUPERSEDED: list[str] = [
+    "Wiring +30 min. That is now obsolete, wiring runs to plan.",
+    "Drill wall takes 2h. That's superseded, the old bit is back in stock.",
+]
+
+
+@pytest.mark.parametrize("text", SUPERSEDED)
+def test_a_note_superseded(text: str) -> None:
+    _check(text, [])

@@ -69,6 +69,7 @@ _RETRACTS = re.compile(
     r"(?P<last>\s+last\s+(?:bit|part|one|point|line|item))?)"
     r"|\b(?:wrong\s+(?:site|job|project|chat|group|thread|person|channel)|please\s+disregard"
     r"|not\s+happy\s+with\s+(?:that|this)"  # a reply turning the proposal down
+    r"|(?:that's|that\s+is|this\s+is|it's)\s+(?:now\s+)?(?:superseded|obsolete|void)"
     r"|disregard(?:\s+(?:that|this|the\s+above))?\s*$|sent\s+(?:that\s+|this\s+)?by\s+mistake)"
 )
 """A clause taking back what the message said before it."""
