@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+from collections import Counter
+
+from nl_catalogues import case_study
+
+from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     AddDependency,
+    Change,
     RemoveDependency,
     RobotCount,
     SetDuration,
@@ -34,3 +40,8 @@ def conflict(a: str, b: str) -> AddConflict:
 
 def count(rt: str, delta: int) -> RobotCount:
     return RobotCount(robot_type=rt, delta=delta)
+
+
+def case_keys(changes: list[Change]) -> Counter[object]:
+    """Changes as the paper's keys on the case study, a multiset: how the corpora compare."""
+    return Counter(paper_keys(changes, case_study()))

@@ -28,12 +28,10 @@ these texts is in the corpora: they test the class, not the corpus message it ca
 
 from __future__ import annotations
 
-from collections import Counter
-
 import pytest
 from nl_catalogues import case_study
+from nl_changes import case_keys
 
-from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     AddDependency,
@@ -48,11 +46,6 @@ from sitetwin.changes import (
     apply,
 )
 from sitetwin.nl import interpret
-
-
-def _keys(changes: list[Change]) -> Counter[object]:
-    return Counter(paper_keys(changes, case_study()))
-
 
 ROBOTS: list[tuple[str, list[Change]]] = [
     ("the second cargo robot got sent off for repairs", [RobotCount(robot_type="R1", delta=-1)]),
@@ -87,7 +80,10 @@ ROBOTS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), ROBOTS)
 def test_a_robot_going_or_coming(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 AS_PLANNED: list[str] = [
@@ -137,7 +133,10 @@ LIFTED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), LIFTED)
 def test_an_order_lifted(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 DECIDED: list[tuple[str, list[Change]]] = [
@@ -159,7 +158,10 @@ DECIDED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), DECIDED)
 def test_only_what_the_meeting_agreed(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 SETS_AND_CLOCKS: list[tuple[str, list[Change]]] = [
@@ -179,7 +181,10 @@ SETS_AND_CLOCKS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), SETS_AND_CLOCKS)
 def test_a_set_or_a_shift_start_said_in_a_note(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 def test_a_task_start_is_not_the_shift_start() -> None:
@@ -202,7 +207,10 @@ REQUESTS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), REQUESTS)
 def test_a_request_said_politely_or_with_its_stakes(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 def test_would_it_matter_still_supposes() -> None:
@@ -246,7 +254,10 @@ ASKED_FOR_AND_SETS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), ASKED_FOR_AND_SETS)
 def test_asked_for_and_the_other_set(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 CHATS: list[tuple[str, list[Change]]] = [
@@ -268,7 +279,10 @@ CHATS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), CHATS)
 def test_the_amount_a_chat_settles_on(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 VAGUE_THEN_AMOUNT: list[tuple[str, list[Change]]] = [
@@ -283,7 +297,10 @@ VAGUE_THEN_AMOUNT: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), VAGUE_THEN_AMOUNT)
 def test_a_length_given_after_it_was_said_to_grow(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
     assert result.questions == []
 
 
@@ -307,7 +324,10 @@ DELIVERIES: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), DELIVERIES)
 def test_a_delivery_of_the_thing_just_named(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 def test_a_delivery_after_the_sentence_ends_is_asked() -> None:
@@ -333,4 +353,7 @@ TASK_FIXED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), TASK_FIXED)
 def test_the_task_a_later_line_puts_right(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )

@@ -28,12 +28,10 @@ from.
 
 from __future__ import annotations
 
-from collections import Counter
-
 import pytest
 from nl_catalogues import case_study
+from nl_changes import case_keys
 
-from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     AddDependency,
@@ -50,13 +48,12 @@ from sitetwin.changes import (
 from sitetwin.nl import interpret
 
 
-def _keys(changes: list[Change]) -> Counter[object]:
-    return Counter(paper_keys(changes, case_study()))
-
-
 def _check(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 PLAN_HOURS: list[tuple[str, list[Change]]] = [

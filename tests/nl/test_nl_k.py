@@ -34,12 +34,10 @@ from.
 
 from __future__ import annotations
 
-from collections import Counter
-
 import pytest
 from nl_catalogues import case_study
+from nl_changes import case_keys
 
-from sitetwin.bench.narratives.messages import paper_keys
 from sitetwin.changes import (
     AddConflict,
     AddDependency,
@@ -53,11 +51,6 @@ from sitetwin.changes import (
     ShiftStart,
 )
 from sitetwin.nl import interpret
-
-
-def _keys(changes: list[Change]) -> Counter[object]:
-    return Counter(paper_keys(changes, case_study()))
-
 
 SHORTHAND: list[tuple[str, list[Change]]] = [
     ("wrng dly 20 (crew late)", [ShiftStart(task="T12", hours=20 / 60)]),
@@ -87,7 +80,10 @@ SHORTHAND: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), SHORTHAND)
 def test_night_shift_shorthand(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 HEARD: list[tuple[str, list[Change]]] = [
@@ -104,7 +100,10 @@ HEARD: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), HEARD)
 def test_names_a_dictation_misheard(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 ROBOT_IDS: list[tuple[str, list[Change]]] = [
@@ -124,7 +123,10 @@ ROBOT_IDS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), ROBOT_IDS)
 def test_a_robot_by_its_number(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 THREADS: list[tuple[str, list[Change]]] = [
@@ -149,7 +151,10 @@ THREADS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), THREADS)
 def test_what_a_thread_settles_on(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
@@ -179,7 +184,10 @@ SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
 def test_a_second_language_and_a_spoken_report(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
@@ -203,7 +211,10 @@ OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), OPEN_OR_FITTED)
 def test_a_set_left_open_or_a_robot_fitted_to_the_site(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
@@ -229,7 +240,10 @@ ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), ORDERS_AND_AMOUNTS)
 def test_an_order_lifted_or_an_amount_agreed(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
@@ -252,7 +266,10 @@ BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), BOTH_SETS_AND_ASKED)
 def test_both_sets_or_the_hour_a_reply_puts(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
@@ -274,7 +291,10 @@ STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), STEPS_AND_SETS)
 def test_a_bare_step_or_both_sets_in_an_order(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
@@ -296,7 +316,10 @@ TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), TOPIC_AND_THREAD)
 def test_a_topic_said_first_or_a_thing_said_before(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
 
 
 LISTED_BOUNDS: list[tuple[str, list[Change]]] = [
@@ -315,4 +338,7 @@ LISTED_BOUNDS: list[tuple[str, list[Change]]] = [
 @pytest.mark.parametrize(("text", "expected"), LISTED_BOUNDS)
 def test_a_done_by_listed_with_another_bound(text: str, expected: list[Change]) -> None:
     result = interpret(text, case_study())
-    assert _keys(result.change_list) == _keys(expected), (result.change_list, result.questions)
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
