@@ -61,6 +61,43 @@ def test_the_scarce_pair_is_a_pool_and_lifts_the_energy_bound() -> None:
     assert result.status is Status.OPTIMAL and result.objective == 8
 
 
+def _pair_below_a_single() -> Project:
+    """The workers of ``_scarce_pair``; four tasks need one a, one task an a and a b.
+
+    {a} has 2 holders and energy 4 x 2 + 1 = 9, bound 4.5; {a, b} has 3 holders and energy
+    8 + 2 = 10, bound 10 / 3: a closed set that can be overloaded (6 units, 3 holders) but
+    lifts no bound above the single skill's.
+    """
+    workers = {"W0": ["a"], "W1": ["b"], "W2": ["a", "b"], "W3": ["c"], "W4": ["c"]}
+    return Project(
+        name="pair-below-a-single",
+        robot_types={
+            w: RobotType(name=w, capabilities=dict.fromkeys(skills, 1), count=1)
+            for w, skills in workers.items()
+        },
+        tasks={
+            **{f"T{k}": Task(duration_hours=2, requires={"a": 1}) for k in range(4)},
+            "U": Task(duration_hours=1, requires={"a": 1, "b": 1}),
+            "C": Task(duration_hours=1, requires={"c": 2}),
+        },
+        capability_mode="one_per_robot",
+    )
+
+
+def test_a_set_in_between_is_kept_only_if_it_beats_the_singletons_and_the_whole() -> None:
+    kept = {p.skills for p in skill_pools(build_instance(_scarce_pair(), MAKESPAN))}
+    assert frozenset({"a", "b"}) in kept  # bound 16 / 3 > 4 (a, b) and 20 / 5 (all)
+    inst = build_instance(_pair_below_a_single(), MAKESPAN)
+    pools = {p.skills: p for p in skill_pools(inst)}
+    assert frozenset({"a", "b"}) not in pools  # bound 10 / 3 < 9 / 2 of {a}
+    assert pools[frozenset({"a"})].holders == 2
+    assert frozenset({"a", "b", "c"}) in pools
+    assert energy_bounds(inst).makespan_lb == 5
+    result = solve(_pair_below_a_single(), MAKESPAN)
+    assert result.status is Status.OPTIMAL and result.plan is not None
+    assert_valid(_pair_below_a_single(), result.plan)
+
+
 def test_pools_are_closed_sets() -> None:
     """No pool misses a capability whose holders it already counts (it would be dominated)."""
     for seed in range(10):

@@ -16,6 +16,7 @@ the demand at the same capacity, so the largest set with a given holder set domi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 from sitetwin.solver.instance import Instance
 
@@ -24,7 +25,7 @@ __all__ = ["SkillPool", "skill_pools"]
 MAX_EXACT_SKILLS = 12
 """Up to this many capabilities every subset is tried (4096 bitmasks); above, pairs."""
 MAX_POOLS = 12
-"""Of the sets between singletons and the whole, the tightest ones kept."""
+"""Of the sets between singletons and the whole, the tightest ones kept (at most)."""
 
 
 @dataclass(frozen=True)
@@ -48,8 +49,11 @@ def skill_pools(inst: Instance, limit: int = MAX_POOLS) -> list[SkillPool]:
     """The closures of singletons, the whole set and the ``limit`` tightest closed sets in
     between.
 
-    Tightness is the set's energy over its holders (its makespan bound); sets that no time
-    point can overload (total demand within the holders) are left out.
+    Tightness is the set's energy over its holders (its makespan bound). A set in between
+    is kept only if its bound beats every singleton's and the whole set's: one that does not
+    lifts no root bound, and its cumulative only slows the few-robot models (MSPSP 2c at
+    10 s). Sets that no time point can overload (total demand within the holders) are left
+    out.
     """
     project = inst.project
     needs = {t: project.tasks[t].requires for t in inst.tasks}
@@ -79,15 +83,20 @@ def skill_pools(inst: Instance, limit: int = MAX_POOLS) -> list[SkillPool]:
         demand = {t: q for t in inst.tasks if (q := sum(needs[t].get(c, 0) for c in chosen))}
         return SkillPool(chosen, holders(mask).bit_count(), demand)
 
+    def bound(mask: int) -> Fraction:
+        """Energy over holders: the makespan bound of the set (0 if nobody holds it)."""
+        count = holders(mask).bit_count()
+        if not count:
+            return Fraction(0)
+        return Fraction(sum(energy[k] for k in range(n) if mask >> k & 1), count)
+
     base = {closure(1 << k) for k in range(n)} | {full}
-    middle: dict[int, float] = {}
+    best = max(bound(m) for m in base)
+    middle: dict[int, Fraction] = {}
     for mask in _masks(n):
         closed = closure(mask)
-        if closed in base or closed in middle:
-            continue
-        count = holders(closed).bit_count()
-        if count:
-            middle[closed] = sum(energy[k] for k in range(n) if closed >> k & 1) / count
+        if closed not in base and closed not in middle and (b := bound(closed)) > best:
+            middle[closed] = b
     ranked = sorted(middle, key=lambda m: (-middle[m], m))[:limit]
     pools = [pool(m) for m in sorted(base) + ranked]
     return [p for p in pools if p.holders > 0 and sum(p.demand.values()) > p.holders]
