@@ -16,6 +16,7 @@ from sitetwin.changes import (
     SetDuration,
     ShiftStart,
 )
+from sitetwin.nl import Interpretation, interpret
 
 
 def dur(task: str, hours: float) -> SetDuration:
@@ -45,3 +46,13 @@ def count(rt: str, delta: int) -> RobotCount:
 def case_keys(changes: list[Change]) -> Counter[object]:
     """Changes as the paper's keys on the case study, a multiset: how the corpora compare."""
     return Counter(paper_keys(changes, case_study()))
+
+
+def assert_reads(text: str, expected: list[Change]) -> Interpretation:
+    """Assert the rules read ``text`` on the case study as ``expected``; the reading, for more."""
+    result = interpret(text, case_study())
+    assert case_keys(result.change_list) == case_keys(expected), (
+        result.change_list,
+        result.questions,
+    )
+    return result

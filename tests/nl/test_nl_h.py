@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import pytest
 from nl_catalogues import case_study
-from nl_changes import case_keys
+from nl_changes import assert_reads
 
 from sitetwin.changes import (
     AddConflict,
@@ -79,11 +79,7 @@ ROBOTS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ROBOTS)
 def test_a_robot_going_or_coming(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 AS_PLANNED: list[str] = [
@@ -132,11 +128,7 @@ LIFTED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LIFTED)
 def test_an_order_lifted(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 DECIDED: list[tuple[str, list[Change]]] = [
@@ -157,11 +149,7 @@ DECIDED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), DECIDED)
 def test_only_what_the_meeting_agreed(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 SETS_AND_CLOCKS: list[tuple[str, list[Change]]] = [
@@ -180,11 +168,7 @@ SETS_AND_CLOCKS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), SETS_AND_CLOCKS)
 def test_a_set_or_a_shift_start_said_in_a_note(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 def test_a_task_start_is_not_the_shift_start() -> None:
@@ -206,11 +190,7 @@ REQUESTS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), REQUESTS)
 def test_a_request_said_politely_or_with_its_stakes(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 def test_would_it_matter_still_supposes() -> None:
@@ -253,11 +233,7 @@ ASKED_FOR_AND_SETS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ASKED_FOR_AND_SETS)
 def test_asked_for_and_the_other_set(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 CHATS: list[tuple[str, list[Change]]] = [
@@ -278,11 +254,7 @@ CHATS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), CHATS)
 def test_the_amount_a_chat_settles_on(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 VAGUE_THEN_AMOUNT: list[tuple[str, list[Change]]] = [
@@ -296,11 +268,7 @@ VAGUE_THEN_AMOUNT: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), VAGUE_THEN_AMOUNT)
 def test_a_length_given_after_it_was_said_to_grow(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    result = assert_reads(text, expected)
     assert result.questions == []
 
 
@@ -323,11 +291,7 @@ DELIVERIES: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), DELIVERIES)
 def test_a_delivery_of_the_thing_just_named(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 def test_a_delivery_after_the_sentence_ends_is_asked() -> None:
@@ -352,8 +316,4 @@ TASK_FIXED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), TASK_FIXED)
 def test_the_task_a_later_line_puts_right(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)

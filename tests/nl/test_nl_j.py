@@ -29,8 +29,7 @@ from.
 from __future__ import annotations
 
 import pytest
-from nl_catalogues import case_study
-from nl_changes import case_keys
+from nl_changes import assert_reads
 
 from sitetwin.changes import (
     AddConflict,
@@ -45,16 +44,6 @@ from sitetwin.changes import (
     SetEarliestStart,
     ShiftStart,
 )
-from sitetwin.nl import interpret
-
-
-def _check(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
-
 
 PLAN_HOURS: list[tuple[str, list[Change]]] = [
     ("• T12 wiring: ES h3", [SetEarliestStart(task="T12", hours=3)]),
@@ -76,7 +65,7 @@ PLAN_HOURS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), PLAN_HOURS)
 def test_plan_hours_written_h(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 LOGIC: list[tuple[str, list[Change]]] = [
@@ -107,7 +96,7 @@ LOGIC: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LOGIC)
 def test_scheduler_logic_notation(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 OPS: list[tuple[str, list[Change]]] = [
@@ -141,7 +130,7 @@ OPS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), OPS)
 def test_an_ops_log(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 WORDING: list[tuple[str, list[Change]]] = [
@@ -157,7 +146,7 @@ WORDING: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), WORDING)
 def test_site_wording(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 LETTERS: list[tuple[str, list[Change]]] = [
@@ -190,7 +179,7 @@ LETTERS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LETTERS)
 def test_letters_and_reports(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 FLEET: list[tuple[str, list[Change]]] = [
@@ -208,7 +197,7 @@ FLEET: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), FLEET)
 def test_totals_and_reasons(text: str, expected: list[Change]) -> None:
-    _check(text, expected)
+    assert_reads(text, expected)
 
 
 SUPERSEDED: list[str] = [
@@ -219,4 +208,4 @@ SUPERSEDED: list[str] = [
 
 @pytest.mark.parametrize("text", SUPERSEDED)
 def test_a_note_superseded(text: str) -> None:
-    _check(text, [])
+    assert_reads(text, [])

@@ -35,8 +35,7 @@ from.
 from __future__ import annotations
 
 import pytest
-from nl_catalogues import case_study
-from nl_changes import case_keys
+from nl_changes import assert_reads
 
 from sitetwin.changes import (
     AddConflict,
@@ -50,7 +49,6 @@ from sitetwin.changes import (
     SetEarliestStart,
     ShiftStart,
 )
-from sitetwin.nl import interpret
 
 SHORTHAND: list[tuple[str, list[Change]]] = [
     ("wrng dly 20 (crew late)", [ShiftStart(task="T12", hours=20 / 60)]),
@@ -79,11 +77,7 @@ SHORTHAND: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), SHORTHAND)
 def test_night_shift_shorthand(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 HEARD: list[tuple[str, list[Change]]] = [
@@ -99,11 +93,7 @@ HEARD: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), HEARD)
 def test_names_a_dictation_misheard(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 ROBOT_IDS: list[tuple[str, list[Change]]] = [
@@ -122,11 +112,7 @@ ROBOT_IDS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ROBOT_IDS)
 def test_a_robot_by_its_number(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 THREADS: list[tuple[str, list[Change]]] = [
@@ -150,11 +136,7 @@ THREADS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), THREADS)
 def test_what_a_thread_settles_on(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
@@ -183,11 +165,7 @@ SECOND_LANGUAGE: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), SECOND_LANGUAGE)
 def test_a_second_language_and_a_spoken_report(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
@@ -210,11 +188,7 @@ OPEN_OR_FITTED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), OPEN_OR_FITTED)
 def test_a_set_left_open_or_a_robot_fitted_to_the_site(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
@@ -239,11 +213,7 @@ ORDERS_AND_AMOUNTS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), ORDERS_AND_AMOUNTS)
 def test_an_order_lifted_or_an_amount_agreed(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
@@ -265,11 +235,7 @@ BOTH_SETS_AND_ASKED: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), BOTH_SETS_AND_ASKED)
 def test_both_sets_or_the_hour_a_reply_puts(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
@@ -290,11 +256,7 @@ STEPS_AND_SETS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), STEPS_AND_SETS)
 def test_a_bare_step_or_both_sets_in_an_order(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
@@ -315,11 +277,7 @@ TOPIC_AND_THREAD: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), TOPIC_AND_THREAD)
 def test_a_topic_said_first_or_a_thing_said_before(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
 
 
 LISTED_BOUNDS: list[tuple[str, list[Change]]] = [
@@ -337,8 +295,4 @@ LISTED_BOUNDS: list[tuple[str, list[Change]]] = [
 
 @pytest.mark.parametrize(("text", "expected"), LISTED_BOUNDS)
 def test_a_done_by_listed_with_another_bound(text: str, expected: list[Change]) -> None:
-    result = interpret(text, case_study())
-    assert case_keys(result.change_list) == case_keys(expected), (
-        result.change_list,
-        result.questions,
-    )
+    assert_reads(text, expected)
